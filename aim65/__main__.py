@@ -1,0 +1,3 @@
+from aim65.cli import main
+
+raise SystemExit(main())

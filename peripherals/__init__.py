@@ -1,0 +1,1 @@
+"""The robot's interface hardware (Chapter IV of the thesis) and the platform's kinematics."""
