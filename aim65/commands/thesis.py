@@ -1,0 +1,134 @@
+"""`aim65 thesis`: the Appendix A program on the machine with the six controller boards.
+
+    aim65 thesis                         type poses at the program's prompt
+    aim65 thesis --pose 0,0,20,0,0,0     script it (repeatable)
+    aim65 thesis --program corrected     the corrected listing
+    aim65 thesis --keys FILE             exact transcript of FILE typed after RUN
+
+After each pose: the leg table (register, counter, length, the reference IK
+length and the difference) and the pose the legs really produce. The WAIT lines
+of the polling loop are collapsed on screen; `--keys` and `--report` keep the
+exact transcript.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from aim65.commands.session import UsageError, add_machine_arguments, build_machine, read_keys
+
+
+def _pose(text: str):
+    from aim65.thesis import PoseError, parse_pose
+    try:
+        return parse_pose(text)
+    except PoseError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("thesis", help="run the thesis's Appendix A program with the robot",
+                              description=__doc__.split("\n\n")[0])
+    add_machine_arguments(p)
+    p.add_argument("--program", choices=("printed", "corrected"), default="printed",
+                   help="the listing as printed (default) or the corrected one")
+    p.add_argument("--pose", type=_pose, action="append", metavar="X0,Y0,Z0,A,B,G",
+                   help="a pose to type at the prompt (inches, degrees); repeatable")
+    p.add_argument("--png", metavar="FILE", help="draw the platform at the commanded and reached pose")
+    p.set_defaults(run=run)
+
+
+def _show(outcome, out) -> None:
+    from aim65.thesis import collapse_repeats
+    if outcome.restarted:
+        out.write("(the program had stopped: RUN typed again)\n")
+    out.write(collapse_repeats(outcome.output.rstrip("\n")) + "\n")
+    out.write(outcome.table() + "\n\n")
+    out.flush()
+
+
+def run(args) -> int:
+    from aim65.thesis import PROMPT, PoseError, ThesisRun, parse_pose
+
+    if getattr(args, "no_robot", False):
+        raise UsageError("aim65 thesis needs the robot (drop --no-robot)")
+    if args.load if hasattr(args, "load") else False:
+        raise UsageError("aim65 thesis loads its own program")
+    keys = read_keys(args.keys) if args.keys is not None else None
+    machine, robot = build_machine(args)
+    out = sys.stdout
+    outcomes = []
+    status = 0
+    try:
+        session = ThesisRun(args.program, machine=machine, robot=robot)
+        first = session.start()
+        if keys is not None:
+            machine.keyboard.type(keys)
+            reason = machine.run(args.max_cycles)
+            sys.stdout.buffer.write(machine.transcript.encode("latin-1"))
+            status = 0 if reason == "keywait" else 1
+        else:
+            limit = args.max_cycles or None
+            poses = args.pose
+            if poses is None and not sys.stdin.isatty():
+                poses = []
+                for line in sys.stdin.read().splitlines():
+                    if line.strip():
+                        try:
+                            poses.append(parse_pose(line))
+                        except PoseError as exc:
+                            print(f"aim65: {exc}", file=sys.stderr)
+                            return 2
+            if poses is not None:
+                out.write(first.lstrip("\n"))
+                out.write("\n")
+                for pose in poses:
+                    outcome = session.pose(pose, **({"max_cycles": limit} if limit else {}))
+                    outcomes.append(outcome)
+                    _show(outcome, out)
+                    if outcome.message.startswith("(still running"):
+                        status = 1
+            else:
+                out.write(first.lstrip("\n"))
+                while True:
+                    tail = machine.transcript.rsplit("\n", 1)[-1]
+                    try:
+                        line = input("" if tail.startswith(PROMPT) else tail)
+                    except (EOFError, KeyboardInterrupt):
+                        out.write("\n")
+                        break
+                    if not session.running:
+                        text, _ = session.type_line(line)
+                        out.write(text.split("\n", 1)[-1])
+                        session.running = session.at_prompt()
+                        continue
+                    try:
+                        pose = parse_pose(line)
+                    except PoseError:
+                        text, _ = session.type_line(line)   # let BASIC answer (?REDO FROM START, ??)
+                        out.write(text.split("\n", 1)[-1])
+                        session.running = session.at_prompt()
+                        continue
+                    outcome = session.pose(pose)
+                    outcomes.append(outcome)
+                    _show(outcome, out)
+        if args.png and outcomes:
+            from peripherals.picture import draw_outcomes
+            draw_outcomes(outcomes, args.png)
+        if args.report:
+            import json
+
+            from aim65.report import _plain, machine_report
+            report = machine_report(machine, robot)
+            report["program"] = args.program
+            report["transcript"] = machine.transcript
+            report["poses"] = [{"pose": o.pose, "message": o.message, "registers": o.report["registers"],
+                                "counters": o.report["counters"], "lengths_in": o.report["lengths_in"],
+                                "reference_in": o.reference_in, "reference_counts": o.reference_counts,
+                                "reached": o.reached, "cycles": o.cycles} for o in outcomes]
+            with open(args.report, "w", encoding="utf-8") as f:
+                json.dump(report, f, indent=2, default=_plain)
+                f.write("\n")
+    finally:
+        machine.close()
+    return status
