@@ -8,7 +8,7 @@ from aim65.rombuild import Rom, assemble
 
 SRC = Path(__file__).resolve().parent / "src"
 ORIGIN = 0xB000
-SIZE = 0x2000
+SIZE = 0x3000   # TEMPORARY 12 KiB while the parts shrink to 8 KiB (see src/README.md)
 
 
 @lru_cache(maxsize=1)

@@ -80,7 +80,7 @@ class TrapHarness:
     def _getky(self):
         self.cpu.a = 0
 
-    def run(self, max_cycles: int = 200_000_000) -> str:
+    def run(self, max_cycles: int = 60_000_000) -> str:
         cpu, traps = self.cpu, self.traps
         while cpu.processorCycles < max_cycles:
             handler = traps.get(cpu.pc)
@@ -98,7 +98,7 @@ class TrapHarness:
         return "".join(self.out)
 
 
-def run_keys(rom: bytes, keys: str, ram_kib: int = 4, max_cycles: int = 200_000_000) -> str:
+def run_keys(rom: bytes, keys: str, ram_kib: int = 4, max_cycles: int = 60_000_000) -> str:
     return TrapHarness(rom, ram_kib, keys).run(max_cycles)
 
 
