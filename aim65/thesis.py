@@ -20,6 +20,7 @@ PROGRAMS = Path(__file__).resolve().parents[1] / "basic" / "programs"
 LISTING_FILES = {"printed": "appendix_a.bas", "corrected": "appendix_a_corrected.bas"}
 LEG_NAMES = ("Fc", "Eb", "Da", "Cf", "Be", "Ad")     # K = 0..5 in the DATA order
 PROMPT = "PLATFORM COORDINATE SYSTEM?"
+NEUTRAL_POSE = (0.0, 0.0, 20.0, 0.0, 0.0, 0.0)
 # a pose whose legs all move from 15.5 to 25.5 in at 4 turns/s needs 80 s of motion
 POSE_CYCLES = 400_000_000
 
@@ -172,11 +173,15 @@ class ThesisRun:
             message = f"(still running after {cycles} cycles) " + message
         rep = self.robot.report()
         ref = kinematics.leg_lengths(np.asarray(pose, float))
-        ref_counts = [int(c) for c in kinematics.counts(ref)]
+        ref_counts = [int(c) for c in kinematics.leg_counts(ref)]
         reached, note = None, ""
-        try:
-            reached = tuple(float(v) for v in kinematics.forward(rep["lengths_in"], start=pose))
-        except kinematics.ForwardKinematicsError as exc:
-            note = f" (forward kinematics did not converge: {exc})"
+        for start in (pose, NEUTRAL_POSE):
+            try:
+                found = kinematics.forward_kinematics(rep["lengths_in"], start=start)
+                reached = tuple(float(v) for v in found)
+                note = "" if start is pose else " (Newton started from the neutral pose)"
+                break
+            except kinematics.ForwardKinematicsError as exc:
+                note = f" (forward kinematics did not converge: {exc})"
         return PoseOutcome(pose, output, message, rep, [float(x) for x in ref], ref_counts, reached, note,
                            cycles, restarted)

@@ -113,8 +113,11 @@ def run(args) -> int:
                     outcomes.append(outcome)
                     _show(outcome, out)
         if args.png and outcomes:
-            from peripherals.picture import draw_outcomes
-            draw_outcomes(outcomes, args.png)
+            from peripherals.picture import MissingMatplotlib, draw_outcomes
+            try:
+                draw_outcomes(outcomes, args.png)
+            except MissingMatplotlib as exc:
+                raise UsageError(str(exc)) from None
         if args.report:
             import json
 
