@@ -31,9 +31,20 @@ NOTE FROM THE LEAD (all BASIC parts): conformance passes; two goals remain.
  Keep every conformance case passing (`python -m basic.conformance --machine`)."""
 
 
+def lead_note() -> str:
+    """The note, plus the open items other engineers have filed for the parts' owners."""
+    text = LEAD_NOTE
+    for name, what in (("KNOWN_BUGS.md", "open BASIC bugs found by QA (fix those in your part)"),
+                       ("PERFORMANCE.md", "where the benchmark cycles go (profile of BM1-BM8)")):
+        path = SRC / name
+        if path.exists():
+            text += f"\n {what}: basic/src/{name}"
+    return text
+
+
 if __name__ == "__main__":
     rom = basic_rom()
     used = len(rom.image.rstrip(b"\x00"))
     state = "fits" if used <= FINAL_SIZE else f"OVER the 8 KiB ROM by {used - FINAL_SIZE} bytes"
     print(f"BASIC ROM: {used} bytes used of {FINAL_SIZE} ({state})")
-    print(LEAD_NOTE)
+    print(lead_note())

@@ -57,8 +57,8 @@ def main(argv=None) -> int:
                 print("   ", repr(line))
     total = len(cases(names))
     print(f"{total - failed} passed, {failed} failed")
-    from basic.build import LEAD_NOTE
-    print(LEAD_NOTE)
+    from basic.build import lead_note
+    print(lead_note())
     return 1 if failed else 0
 
 
