@@ -1,0 +1,1 @@
+"""The `aim65` subcommands: each module offers register(subparsers)."""

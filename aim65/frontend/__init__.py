@@ -1,0 +1,1 @@
+"""Front ends that drive a Machine: scripted (keys from a file) and the interactive terminal."""

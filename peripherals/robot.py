@@ -1,0 +1,267 @@
+"""The robot: six controller boards wired to the user 6522 VIA as Table IV-1 says.
+
+    PA0-PA7  -> data lines, length bits 0-7, to all six registers
+    PB6-PB7  -> data lines, length bits 8-9 (Table V-1)
+    PB0-PB2  -> 74LS138 select C B A; Y0-Y5 through inverters to the register clocks
+    PB4      <- AND of the six A=B outputs ("movement complete")
+    PB3, PB5    not connected
+
+A register loads at the instant the demultiplexer selects it (its clock rises),
+with whatever the data lines carry at that instant; selecting 6 or 7 loads
+nothing. So `POKE 40960, 64+K` loads register K with PB6 = 1, and the program's
+final `POKE 40960, 0` re-selects controller 0 and loads it with what is still on
+PA (and PB6/PB7 = 0). Undriven VIA pins (DDR bit 0) float high, as TTL inputs do.
+
+Time: each board is caught up lazily (at every VIA port change, at every PB4
+read, and at one scheduled event per moving leg: the cycle it reaches its target
+or its stop). Nothing runs per instruction.
+
+Power-up state (the thesis gives none): every leg fully retracted at 15.5 in,
+counters 0 and registers cleared to 0 (the 74LS273's clear), so nothing moves.
+Configurable with --legs-init, --counters-init, --registers-init.
+Motor speed: DEFAULT_PPS screw turns (= encoder pulses) per second, --pps.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+
+from peripherals import ls138
+from peripherals.andgate import and_all
+from peripherals.board import ControllerBoard
+from peripherals.inverter import invert
+from peripherals.leg import MAX_LENGTH_IN, MIN_LENGTH_IN, TURNS_PER_INCH
+from peripherals.motor import BACKWARD, FORWARD
+
+CLOCK_HZ = 1_000_000
+DEFAULT_PPS = 4.0
+DEFAULT_LENGTH_IN = MIN_LENGTH_IN
+LEGS = 6
+PB4 = 0x10
+SELECT_MASK = 0x07
+REGISTER_NAMES = ("ORB", "ORA", "DDRB", "DDRA", "T1C-L", "T1C-H", "T1L-L", "T1L-H",
+                  "T2C-L", "T2C-H", "SR", "ACR", "PCR", "IFR", "IER", "ORA-NH")
+MOTOR_MARK = {FORWARD: "+", BACKWARD: "-"}
+
+
+def cycles_per_turn(pps: float) -> int:
+    if not pps > 0:
+        raise ValueError("--pps must be positive")
+    return max(1, round(CLOCK_HZ / pps))
+
+
+def counts_for_length(length_in: float) -> int:
+    """Counter value of a leg of that length: INT(32 x L) - 496, the holes it has passed."""
+    return math.floor((length_in - MIN_LENGTH_IN) * TURNS_PER_INCH + 1e-9)
+
+
+def data_lines(pa: int, pb: int) -> int:
+    """The 10-bit value on the register inputs: PA0-7 = bits 0-7, PB6-7 = bits 8-9."""
+    return (pa & 0xFF) | ((pb >> 6) & 3) << 8
+
+
+class Robot:
+    def __init__(self, via, scheduler, pps: float = DEFAULT_PPS, lengths_in=None,
+                 counters=None, registers=None, trace=None) -> None:
+        self.via = via
+        self.scheduler = scheduler
+        self.pps = pps
+        self.trace = trace
+        lengths_in = list(lengths_in) if lengths_in is not None else [DEFAULT_LENGTH_IN] * LEGS
+        counters = list(counters) if counters is not None else [counts_for_length(x) for x in lengths_in]
+        registers = list(registers) if registers is not None else list(counters)
+        for name, values in (("lengths", lengths_in), ("counters", counters), ("registers", registers)):
+            if len(values) != LEGS:
+                raise ValueError(f"{name}: need {LEGS} values, got {len(values)}")
+        now = scheduler.now
+        units = cycles_per_turn(pps)
+        self._pa = via.output_levels("A")[0]
+        self._pb = via.output_levels("B")[0]
+        clocks = self._clock_levels()
+        self.boards = [ControllerBoard(k, lengths_in[k], counters[k], registers[k], units, now, self._log,
+                                       clock_level=clocks[k])
+                       for k in range(LEGS)]
+        self._tokens: list = [None] * LEGS
+        # PB4 can only change at a board's next event: until then a read needs no catch-up.
+        self._pb4 = 0
+        self._pb4_until = -1
+        via.add_port_listener("A", self._port_a_changed)
+        via.add_port_listener("B", self._port_b_changed)
+        via.set_input_source("B", self._port_b_inputs)
+        if trace is not None:
+            via.add_write_listener(self._via_written)
+        for k in range(LEGS):
+            self._reschedule(k)
+
+    # -- pins ------------------------------------------------------------------
+    @property
+    def select(self) -> int:
+        return self._pb & SELECT_MASK
+
+    @property
+    def data(self) -> int:
+        return data_lines(self._pa, self._pb)
+
+    def _port_a_changed(self, levels: int, driven: int, cycle: int) -> None:
+        self._pa = levels
+        self._set_clocks(cycle)
+
+    def _port_b_changed(self, levels: int, driven: int, cycle: int) -> None:
+        self._pb = levels
+        self._set_clocks(cycle)
+
+    def _clock_levels(self) -> list[int]:
+        """Demultiplexer -> inverters: the six register clock levels."""
+        y = ls138.outputs(self.select)
+        return [invert((y >> k) & 1) for k in range(LEGS)]
+
+    def _set_clocks(self, cycle: int) -> None:
+        data = self.data
+        for k, (board, level) in enumerate(zip(self.boards, self._clock_levels())):
+            if board.clock_register(level, data, cycle):
+                self._reschedule(k)
+
+    def _port_b_inputs(self, cycle: int) -> tuple[int, int]:
+        if cycle >= self._pb4_until:
+            self._pb4 = PB4 if self.movement_complete_at(cycle) else 0
+            upcoming = [c for c in (b.next_event_cycle() for b in self.boards) if c is not None]
+            self._pb4_until = min(upcoming, default=float("inf"))
+        return PB4, self._pb4
+
+    # -- time ------------------------------------------------------------------
+    def catch_up(self, cycle: int | None = None) -> None:
+        cycle = self.scheduler.now if cycle is None else cycle
+        for board in self.boards:
+            board.catch_up(cycle)
+
+    def movement_complete_at(self, cycle: int) -> bool:
+        self.catch_up(cycle)
+        return bool(and_all(board.a_eq_b for board in self.boards))
+
+    def _reschedule(self, k: int) -> None:
+        self._pb4_until = -1
+        self.scheduler.cancel(self._tokens[k])
+        self._tokens[k] = None
+        when = self.boards[k].next_event_cycle()
+        if when is not None:
+            self._tokens[k] = self.scheduler.schedule(when, lambda cycle, k=k: self._leg_event(k, cycle))
+
+    def _leg_event(self, k: int, cycle: int) -> None:
+        self._tokens[k] = None
+        self.boards[k].catch_up(cycle)
+        self._reschedule(k)
+
+    # -- visible state -----------------------------------------------------------
+    def report(self) -> dict:
+        self.catch_up()
+        return {
+            "registers": [b.register.value for b in self.boards],
+            "counters": [b.counter.value for b in self.boards],
+            "motors": [b.motor for b in self.boards],
+            "lengths_in": [b.leg.length_in for b in self.boards],
+            "movement_complete": bool(and_all(b.a_eq_b for b in self.boards)),
+        }
+
+    def status_line(self) -> str:
+        r = self.report()
+        legs = " ".join(f"{k}:{reg}/{cnt}{MOTOR_MARK.get(m, '=')}{length:.2f}"
+                        for k, (reg, cnt, m, length) in enumerate(
+                            zip(r["registers"], r["counters"], r["motors"], r["lengths_in"])))
+        return f"PB4={int(r['movement_complete'])} sel={self.select} data={self.data} | {legs}"
+
+    # -- event log ---------------------------------------------------------------
+    def _log(self, cycle: int, text: str) -> None:
+        if self.trace is not None:
+            self.trace.write(f"{cycle:>12} {cycle / CLOCK_HZ:11.6f}s  {text}\n")
+
+    def _via_written(self, register: int, value: int, cycle: int) -> None:
+        self.catch_up(cycle)
+        self._log(cycle, f"VIA {REGISTER_NAMES[register]} <- {value} (${value:02X})")
+
+    def close(self) -> None:
+        if self.trace is not None:
+            self.trace.flush()
+
+
+# -- command line --------------------------------------------------------------------------------
+
+def _six(text: str, convert, what: str) -> list | None:
+    if text == "auto":
+        return None
+    parts = [p for p in text.split(",") if p.strip()]
+    try:
+        values = [convert(p) for p in parts]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{what}: not a number in {text!r}") from None
+    if len(values) == 1:
+        values *= LEGS
+    if len(values) != LEGS:
+        raise argparse.ArgumentTypeError(f"{what}: give 1 or {LEGS} values, got {len(values)}")
+    return values
+
+
+def _lengths(text: str):
+    if text.lower().startswith("pose="):
+        # The legs of a pose (Table III-1 geometry), e.g. pose=0,0,20,0,0,0.
+        from peripherals.kinematics import leg_lengths
+        try:
+            pose = [float(p) for p in text[5:].split(",")]
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"--legs-init: bad pose {text[5:]!r}") from None
+        if len(pose) != 6:
+            raise argparse.ArgumentTypeError("--legs-init: pose=X0,Y0,Z0,A,B,G needs 6 numbers")
+        text = ",".join(repr(float(x)) for x in leg_lengths(pose))
+    values = _six(text, float, "--legs-init")
+    if values is None:
+        raise argparse.ArgumentTypeError("--legs-init: give 1 or 6 lengths in inches")
+    for v in values:
+        if not MIN_LENGTH_IN <= v <= MAX_LENGTH_IN:
+            raise argparse.ArgumentTypeError(f"--legs-init: {v} outside {MIN_LENGTH_IN}..{MAX_LENGTH_IN} in")
+    return values
+
+
+def _counts(text: str):
+    values = _six(text, int, "count")
+    if values is not None and any(not 0 <= v <= 0xFFFF for v in values):
+        raise argparse.ArgumentTypeError("counter/register values must be 0..65535")
+    return values
+
+
+def _pps(text: str) -> float:
+    try:
+        value = float(text)
+        cycles_per_turn(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--pps: need a positive number, got {text!r}") from None
+    if value > CLOCK_HZ:
+        raise argparse.ArgumentTypeError(f"--pps: at most {CLOCK_HZ} (one screw turn per cycle)")
+    return value
+
+
+def add_arguments(parser) -> None:
+    group = parser.add_argument_group("robot (six controller boards on the user VIA)")
+    group.add_argument("--no-robot", action="store_true", help="leave the user VIA's pins unconnected")
+    group.add_argument("--pps", type=_pps, default=DEFAULT_PPS, metavar="TURNS",
+                       help=f"motor speed, screw turns (encoder pulses) per second (default {DEFAULT_PPS:g})")
+    group.add_argument("--legs-init", type=_lengths, default=[DEFAULT_LENGTH_IN] * LEGS,
+                       metavar="L[,L...]|pose=X0,..,G",
+                       help=f"power-up leg lengths in inches, 1 or 6 values, or the legs of a pose "
+                            f"(default {DEFAULT_LENGTH_IN})")
+    group.add_argument("--counters-init", type=_counts, default=None, metavar="auto|N[,N...]",
+                       help="power-up counters (default auto: 32 x L - 496 of each leg)")
+    group.add_argument("--registers-init", type=_counts, default=None, metavar="auto|N[,N...]",
+                       help="power-up registers (default auto: equal to the counters, nothing moves)")
+    group.add_argument("--trace-io", metavar="FILE", default=None,
+                       help="log every user-VIA write, register load and leg start/stop with cycle times")
+
+
+def from_args(args, machine) -> Robot | None:
+    if getattr(args, "no_robot", False):
+        return None
+    trace_path = getattr(args, "trace_io", None)
+    # line-buffered, so the log survives a crash of the run
+    trace = open(trace_path, "w", encoding="utf-8", buffering=1) if trace_path else None
+    return Robot(machine.user_via, machine.scheduler, pps=getattr(args, "pps", DEFAULT_PPS),
+                 lengths_in=getattr(args, "legs_init", None),
+                 counters=getattr(args, "counters_init", None),
+                 registers=getattr(args, "registers_init", None), trace=trace)

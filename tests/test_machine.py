@@ -1,0 +1,248 @@
+"""The machine: wiring, the run loop, IRQs, stop reasons, and step() matching run()."""
+import pytest
+from machine_rigs import EMPTY_BASIC, KEY_ECHO, assemble_monitor
+
+from aim65.machine import Machine
+
+TERMINAL = """
+    ldx #$ff
+    txs
+    lda #$41
+    sta TERMOUT
+    lda #$0d
+    sta TERMOUT
+    lda #$c1            ; bit 7 set: cleared in the transcript
+    sta TERMOUT
+    lda #$08            ; rubout
+    sta TERMOUT
+    lda #$0a            ; LF: never part of the transcript
+    sta TERMOUT
+""" + KEY_ECHO.replace("ldx #$ff\n    txs\n", "", 1)
+
+# T1 free-running every 258 cycles with its IRQ enabled; the handler counts in $11
+T1_IRQ = """
+    ldx #$ff
+    txs
+    lda #$40
+    sta VIA+$0b
+    lda #$c0
+    sta VIA+$0e
+    lda #$00
+    sta VIA+$04
+    lda #$01
+    sta VIA+$05
+    cli
+spin:
+    inc $10
+    jmp spin
+irq:
+    pha
+    lda VIA+$04          ; clears IFR6: the line drops
+    inc $11
+    pla
+    rti
+"""
+
+# T1 one-shot times out while I = 1; the IRQ must still be taken after CLI
+HELD_IRQ = """
+    ldx #$ff
+    txs
+    sei
+    lda #$c0
+    sta VIA+$0e
+    lda #$05
+    sta VIA+$04
+    lda #$00
+    sta VIA+$05
+    ldy #$00
+delay:
+    dey
+    bne delay
+    cli
+spin:
+    inc $10
+    jmp spin
+irq:
+    pha
+    lda VIA+$04
+    inc $11
+    pla
+    rti
+"""
+
+
+def machine_with(code, irq=False):
+    return Machine(basic_rom=EMPTY_BASIC, monitor_rom=assemble_monitor(code, irq=irq))
+
+
+def test_reset_enters_through_the_vector_and_runs_to_a_key_wait():
+    m = machine_with(KEY_ECHO)
+    assert m.cpu.pc == 0xE000
+    assert m.run(100_000) == "keywait"
+    m.keyboard.type("AB")
+    assert m.run(1_000_000) == "keywait"
+    assert m.transcript == "**"
+
+
+def test_terminal_stream_in_conformance_format():
+    m = machine_with(TERMINAL)
+    assert m.run(100_000) == "keywait"
+    assert m.transcript == "A\nA\b"
+    assert m.hostport.terminal_bytes == bytearray(b"A\r\xc1\x08\x0a")
+    m.clear_transcript()
+    assert m.transcript == ""
+
+
+def test_cycle_limit_stops_at_the_first_instruction_boundary_past_it():
+    m = machine_with(T1_IRQ, irq=True)
+    start = m.cycles
+    assert m.run(5000) == "limit"
+    assert start + 5000 <= m.cycles < start + 5000 + 7
+
+
+def test_free_running_timer_interrupts_are_taken():
+    m = machine_with(T1_IRQ, irq=True)
+    m.run(18_000)
+    assert 18_000 // 258 - 2 <= m.peek(0x11) <= 18_000 // 258
+    assert m.peek(0x10) != 0                # the main loop runs too
+
+
+def test_irq_held_while_masked_is_taken_after_cli():
+    m = machine_with(HELD_IRQ, irq=True)
+    m.run(50_000)
+    assert m.peek(0x11) == 1
+
+
+def test_step_reaches_the_same_state_as_run():
+    a = machine_with(T1_IRQ, irq=True)
+    b = machine_with(T1_IRQ, irq=True)
+    limit = a.cycles + 20_000
+    a.run(20_000)
+    while b.cycles < limit:
+        b.step()
+    assert a.cycles == b.cycles
+    for reg in ("pc", "a", "x", "y", "sp", "p"):
+        assert getattr(a.cpu, reg) == getattr(b.cpu, reg), reg
+    assert a.bus.ram[:0x200] == b.bus.ram[:0x200]
+
+
+def test_step_reports_a_key_wait():
+    m = machine_with(KEY_ECHO)
+    reasons = {m.step() for _ in range(40)}
+    assert "keywait" in reasons
+
+
+def test_breakpoint_stops_the_run():
+    m = machine_with(T1_IRQ, irq=True)
+    spin = 0xE018                           # after 24 bytes of set-up
+    m.breakpoints.add(spin)
+    assert m.run(10_000) == "breakpoint"
+    assert m.cpu.pc == spin
+    assert m.run(10_000) == "breakpoint"    # once round the loop
+    assert m.cpu.pc == spin
+
+
+def test_undefined_opcodes_still_move_time_on():
+    m = machine_with("    jmp $0300\n")
+    m.poke(0x0300, 0x02)                    # a KIL opcode; py65 skips it
+    m.poke(0x0301, 0x4C)
+    m.poke(0x0302, 0x00)
+    m.poke(0x0303, 0x03)                    # JMP $0300
+    assert m.run(1000) == "limit"
+
+
+def test_memory_map_and_device_mirrors():
+    m = machine_with(KEY_ECHO)
+    assert m.bus[0x2000] == 0x20            # unmapped above 4 KiB
+    assert m.bus[0xD123] == 0xD1            # the empty socket
+    m.bus[0xA3F3] = 0xFF                    # user VIA DDRA through its last mirror
+    assert m.user_via.state()["DDRA"] == 0xFF
+    assert m.bus[0xA800] & 0x48 == 0x48     # system VIA: PB3 (keyboard) and PB6 (TTY idle) high
+    m.bus[0xA400] = 0x5A                    # RIOT RAM
+    assert m.peek(0xA400) == 0x5A
+    assert m.bus[0xA5FF] == 0xA5            # nothing between the RIOT and the host port
+    m.bus[0xB000] = 0x12                    # BASIC ROM is write-protected
+    assert m.peek(0xB000) == 0
+
+
+def test_peek_has_no_side_effects_on_a_timer_flag():
+    m = machine_with(HELD_IRQ.replace("    cli\n", "    nop\n"), irq=True)
+    m.run(50_000)
+    assert m.peek(0xA00D) & 0x40
+    m.peek(0xA004)
+    assert m.peek(0xA00D) & 0x40
+    m.bus[0xA004]
+    assert not m.peek(0xA00D) & 0x40
+
+
+def test_rom_size_is_checked():
+    with pytest.raises(ValueError):
+        Machine(basic_rom=bytes(100), monitor_rom=assemble_monitor(KEY_ECHO))
+
+
+def test_our_monitor_boots_to_its_prompt():
+    m = Machine(basic_rom=EMPTY_BASIC)
+    assert m.boot_monitor() == "keywait"
+    assert "ROCKWELL AIM 65" in m.transcript
+    assert m.labels                         # the monitor's label map, for the debugger
+    assert m.cpu.pc >= 0xE000
+
+
+def test_cpu_fast_paths_match_py65_for_every_opcode():
+    """Our CPU subclass against py65's own MPU on random states, one instruction each."""
+    import random
+
+    from py65.devices.mpu6502 import MPU
+
+    from aim65.bus import Bus
+    from aim65.cpu import CPU
+
+    rng = random.Random(6502)
+    base = list(rng.randbytes(0x10000))
+    opcodes = [op for op in range(256) if MPU.disassemble[op][0] != "???"]
+    for plain in (False, True):
+        for op in opcodes:
+            for _ in range(4):
+                image = base[:]
+                pc = rng.randrange(0x0200, 0x9000)
+                image[pc] = op
+                ref_mem = image + [image[0]]
+                ref = MPU(memory=ref_mem, pc=pc)
+                bus = Bus(ram_kib=40)
+                bus.map_ram(0, 256)
+                bus.ram[:0x10000] = image
+                ours = CPU(bus)
+                ours.set_plain_access(plain)
+                ours.pc = pc
+                for cpu in (ref, ours):
+                    cpu.a, cpu.x, cpu.y = rng.randrange(256), rng.randrange(256), rng.randrange(256)
+                    cpu.sp, cpu.p = rng.randrange(256), rng.randrange(256) | 0x30
+                    # same random registers on both
+                    if cpu is ref:
+                        regs = (cpu.a, cpu.x, cpu.y, cpu.sp, cpu.p)
+                    else:
+                        cpu.a, cpu.x, cpu.y, cpu.sp, cpu.p = regs
+                ref.step()
+                ours.step()
+                name = f"{op:02X} {MPU.disassemble[op][0]} {MPU.disassemble[op][1]} plain={plain}"
+                assert (ours.a, ours.x, ours.y, ours.sp, ours.p, ours.pc) == \
+                    (ref.a, ref.x, ref.y, ref.sp, ref.p, ref.pc), name
+                assert ours.processorCycles == ref.processorCycles, name
+                assert bus.ram[:0x10000] == ref_mem[:0x10000], name
+
+
+def test_hooks_on_page_zero_see_every_access():
+    """A debugger's watch hooks page 0: the zero-page fast paths must step aside."""
+    m = machine_with(T1_IRQ, irq=True)
+    seen = []
+
+    def writer(addr, value):
+        seen.append(addr)
+        m.bus.ram[addr] = value
+    m.bus.writers[0] = writer
+    m.run(2000)
+    assert 0x10 in seen                     # INC $10 in the main loop
+    m.bus.writers[0] = None
+    seen.clear()
+    m.run(2000)
+    assert not seen
