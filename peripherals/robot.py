@@ -82,6 +82,9 @@ class Robot:
                                        clock_level=clocks[k])
                        for k in range(LEGS)]
         self._tokens: list = [None] * LEGS
+        # observers (the debugger): fn(kind, detail, cycle) for "load" and "pb4" events
+        self._listeners: list = []
+        self._pb4_seen: bool | None = None
         # PB4 can only change at a board's next event: until then a read needs no catch-up.
         self._pb4 = 0
         self._pb4_until = -1
@@ -120,6 +123,9 @@ class Robot:
         for k, (board, level) in enumerate(zip(self.boards, self._clock_levels())):
             if board.clock_register(level, data, cycle):
                 self._reschedule(k)
+                if self._listeners:
+                    self._notify("load", {"leg": k, "value": board.register.value}, cycle)
+                    self._check_pb4(cycle)
 
     def _port_b_inputs(self, cycle: int) -> tuple[int, int]:
         if cycle >= self._pb4_until:
@@ -150,6 +156,25 @@ class Robot:
         self._tokens[k] = None
         self.boards[k].catch_up(cycle)
         self._reschedule(k)
+        if self._listeners:
+            self._check_pb4(cycle)
+
+    # -- observers ---------------------------------------------------------------
+    def add_listener(self, callback) -> None:
+        """callback(kind, detail, cycle): kind "load" (detail leg, value) when a register
+        latches, "pb4" (detail level) when the movement-complete line changes."""
+        self._listeners.append(callback)
+        self._pb4_seen = self.movement_complete_at(self.scheduler.now)
+
+    def _notify(self, kind: str, detail: dict, cycle: int) -> None:
+        for callback in self._listeners:
+            callback(kind, detail, cycle)
+
+    def _check_pb4(self, cycle: int) -> None:
+        level = self.movement_complete_at(cycle)
+        if level != self._pb4_seen:
+            self._pb4_seen = level
+            self._notify("pb4", {"level": int(level)}, cycle)
 
     # -- visible state -----------------------------------------------------------
     def report(self) -> dict:

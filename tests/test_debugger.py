@@ -113,12 +113,14 @@ def test_conditional_breakpoint_with_count():
     dbg = Debugger(m)
     bp = dbg.break_at(0xE97A, condition="A == $35", count=1)     # OUTPUT of the character '5'
     m.keyboard.type("PRINT 1525\n")
-    stop = dbg.cont(50_000_000)
+    stop = dbg.cont(50_000_000)                 # BASIC echoes the typed '5'
     assert stop.reason == "break" and m.cpu.a == 0x35
     assert bp.hits == 1
-    stop = dbg.cont(50_000_000)
+    stop = dbg.cont(50_000_000)                 # ... and the second one, after the '2'
     assert stop.reason == "break" and m.cpu.a == 0x35 and bp.hits == 2
-    bp2 = dbg.break_at(0xE97A, condition="A == $32", count=2)  # '2' is printed once: never the 2nd hit
+    dbg.delete(bp.id)
+    # the '2' of the result is the first '2' from now on: a count of 2 is never reached
+    bp2 = dbg.break_at(0xE97A, condition="A == $32", count=2)
     stop = dbg.cont(50_000_000)
     assert stop.reason == "keywait"
     assert bp2.hits == 1
@@ -250,7 +252,7 @@ delete
 bstep
 quit
 """.format(trace=tmp_path / "trace.txt")
-    out = run_debug(tmp_path, script, "RUN\n0,0,20,0,0,0\n", "--basic", "--load", str(prog), "--pps", "500")
+    out = run_debug(tmp_path, script, "\n\nRUN\n0,0,20,0,0,0\n", "--basic", "--load", str(prog), "--pps", "500")
     assert "[bline]" in out and "line 520" in out
     expected = run_listing((0, 0, 20, 0, 0, 0), "printed").counts
     lines = out.splitlines()

@@ -32,7 +32,7 @@ def _translate(text: str) -> str:
     s = s.replace("&&", " and ").replace("||", " or ")
     s = re.sub(r"!(?!=)", " not ", s)
     s = s.replace("/", "//")
-    return s
+    return s.strip()
 
 
 class Expression:
