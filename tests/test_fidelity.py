@@ -8,12 +8,11 @@ which are counted and reported.
 """
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 from aim65.fidelity import FAST_PPS, compare, special_poses, workspace_poses
 from aim65.thesis import ThesisRun
-from peripherals import listing_model
+from peripherals import kinematics, listing_model
 
 RANDOM_POSES = 150
 
@@ -67,5 +66,6 @@ def test_corrected_listing_reaches_the_reference_pose():
     assert out.message == listing_model.MESSAGE_DONE
     assert out.report["counters"] == out.reference_counts
     assert out.reached is not None
-    assert np.allclose(out.reached[:3], pose[:3], atol=0.05)
-    assert np.allclose(out.reached[3:], pose[3:], atol=0.5)
+    distance, angle = kinematics.pose_difference(out.reached, pose)
+    assert distance < 0.05          # inches: the counts are whole pulses of 1/32 in
+    assert angle < 1.0              # degrees of rotation between the two orientations

@@ -38,13 +38,21 @@ def register(subparsers) -> None:
     p.set_defaults(run=run)
 
 
-def _show(outcome, out) -> None:
-    from aim65.thesis import collapse_repeats
+def _show(outcome, prompt: str, out) -> None:
+    """The prompt with the typed pose, what the program printed (WAIT collapsed), the leg table."""
+    from aim65.thesis import PROMPT, collapse_repeats
     if outcome.restarted:
         out.write("(the program had stopped: RUN typed again)\n")
-    out.write(collapse_repeats(outcome.output.rstrip("\n")) + "\n")
+    lines = outcome.output.split("\n")
+    if lines and lines[-1].startswith(PROMPT):
+        lines = lines[:-1]                      # the next prompt is shown with the next pose
+    out.write(collapse_repeats(prompt + "\n".join(lines)).rstrip("\n") + "\n")
     out.write(outcome.table() + "\n\n")
     out.flush()
+
+
+def _prompt(machine) -> str:
+    return machine.transcript.rsplit("\n", 1)[-1]
 
 
 def run(args) -> int:
@@ -80,12 +88,12 @@ def run(args) -> int:
                             print(f"aim65: {exc}", file=sys.stderr)
                             return 2
             if poses is not None:
-                out.write(first.lstrip("\n"))
-                out.write("\n")
+                out.write(first.lstrip("\n").rsplit("\n", 1)[0] + "\n")
                 for pose in poses:
+                    prompt = _prompt(machine) if session.running else ""
                     outcome = session.pose(pose, **({"max_cycles": limit} if limit else {}))
                     outcomes.append(outcome)
-                    _show(outcome, out)
+                    _show(outcome, prompt, out)
                     if outcome.message.startswith("(still running"):
                         status = 1
             else:
@@ -111,7 +119,8 @@ def run(args) -> int:
                         continue
                     outcome = session.pose(pose)
                     outcomes.append(outcome)
-                    _show(outcome, out)
+                    _show(outcome, "", out)
+                    out.write(_prompt(machine))
         if args.png and outcomes:
             from peripherals.picture import MissingMatplotlib, draw_outcomes
             try:
