@@ -21,6 +21,7 @@ LISTING_FILES = {"printed": "appendix_a.bas", "corrected": "appendix_a_corrected
 LEG_NAMES = ("Fc", "Eb", "Da", "Cf", "Be", "Ad")     # K = 0..5 in the DATA order
 PROMPT = "PLATFORM COORDINATE SYSTEM?"
 NEUTRAL_POSE = (0.0, 0.0, 20.0, 0.0, 0.0, 0.0)
+PROGRESS_CYCLES = 250_000          # a quarter of a second of emulated time
 # a pose whose legs all move from 15.5 to 25.5 in at 4 turns/s needs 80 s of motion
 POSE_CYCLES = 400_000_000
 
@@ -141,22 +142,34 @@ class ThesisRun:
         tail = self.machine.transcript.rsplit("\n", 1)[-1]
         return tail.startswith(PROMPT) or tail == "?? "
 
-    def type_line(self, text: str, max_cycles: int = POSE_CYCLES) -> tuple[str, str]:
-        """Type one line at the machine; (what it printed, stop reason)."""
+    def type_line(self, text: str, max_cycles: int = POSE_CYCLES, progress=None) -> tuple[str, str]:
+        """Type one line at the machine; (what it printed, stop reason).
+
+        progress(machine), if given, is called every PROGRESS_CYCLES while the
+        program runs (a live view for a person watching the legs move).
+        """
         m = self.machine
         before = len(m.transcript)
         m.keyboard.type(text + "\n")
-        reason = m.run(max_cycles)
+        if progress is None:
+            reason = m.run(max_cycles)
+        else:
+            end = m.cycles + max_cycles
+            while True:
+                reason = m.run(min(PROGRESS_CYCLES, end - m.cycles))
+                if reason != "limit" or m.cycles >= end:
+                    break
+                progress(m)
         return m.transcript[before:], reason
 
-    def pose(self, pose, max_cycles: int = POSE_CYCLES) -> PoseOutcome:
+    def pose(self, pose, max_cycles: int = POSE_CYCLES, progress=None) -> PoseOutcome:
         restarted = False
         if not self.running:
             self._run_program(50_000_000)
             restarted = True
         start = self.machine.cycles
         line = ",".join(basic_number(v) for v in pose)
-        output, reason = self.type_line(line, max_cycles)
+        output, reason = self.type_line(line, max_cycles, progress)
         self.running = reason == "keywait" and self.at_prompt()
         return self.outcome(tuple(pose), output, reason, self.machine.cycles - start, restarted)
 

@@ -13,6 +13,7 @@ exact transcript.
 from __future__ import annotations
 
 import argparse
+import shutil
 import sys
 
 from aim65.commands.session import UsageError, add_machine_arguments, build_machine, read_keys
@@ -48,6 +49,13 @@ def _show(outcome, prompt: str, out) -> None:
         lines = lines[:-1]                      # the next prompt is shown with the next pose
     out.write(collapse_repeats(prompt + "\n".join(lines)).rstrip("\n") + "\n")
     out.write(outcome.table() + "\n\n")
+    out.flush()
+
+
+def _live(machine, robot, out) -> None:
+    """One overwritten line while the legs move: the AIM's display and the legs."""
+    width = shutil.get_terminal_size((100, 24)).columns - 1
+    out.write("\r\x1b[K" + f"[{machine.display.text.rstrip():<20}] {robot.status_line()}"[:width])
     out.flush()
 
 
@@ -117,8 +125,10 @@ def run(args) -> int:
                         out.write(text.split("\n", 1)[-1])
                         session.running = session.at_prompt()
                         continue
-                    outcome = session.pose(pose)
+                    outcome = session.pose(pose, progress=lambda m: _live(m, robot, out))
+                    out.write("\r\x1b[K")
                     outcomes.append(outcome)
+                    outcome.output = outcome.output.split("\n", 1)[-1]   # the terminal echoed the line
                     _show(outcome, "", out)
                     out.write(_prompt(machine))
         if args.png and outcomes:
