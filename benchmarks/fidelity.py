@@ -25,7 +25,7 @@ DEMOS = [
     ("3. leg 6 (K = 5, Ad) is never computed or loaded", (0.0, 0.0, 22.0, 0.0, 0.0, 0.0)),
     ("4. N = 256 falls into the 0-255 branch: ?FC in line 520", None),
     ("5. line 930 re-selects controller 0: register 0 gets leg 5's low byte", (0, 0, 22.6, 0, 0, 0)),
-    ("6. a later leg infeasible: earlier legs already loaded", (6.0, 0.0, 19.0, 0.0, 0.0, 0.0)),
+    ("6. a later leg infeasible: earlier legs already loaded", (0.0, 2.0, 23.0, 0.0, 0.0, 0.0)),
     ("7. DATA gives the base point as the moving one", (0.0, 0.0, 20.0, 10.0, 10.0, 0.0)),
 ]
 
