@@ -44,7 +44,8 @@ def special_poses(listing: str) -> list[tuple]:
         poses.append((0.0, 0.0, 20.0, 0.0, 0.0, 0.0))       # load all legs again in between
     poses += [(0.0, 0.0, 30.0, 0.0, 0.0, 0.0),                 # every leg too long: nothing loads
               (0.0, 0.0, 22.0, 0.0, 0.0, 0.0),
-              (6.0, 0.0, 19.0, 0.0, 0.0, 0.0),                  # a later leg too long: earlier ones loaded
+              (6.0, 0.0, 19.0, 0.0, 0.0, 0.0),                  # corrected: a later leg too long
+              (0.0, 2.0, 23.0, 0.0, 0.0, 0.0),                  # printed: legs 0-3 load, leg 4 too long
               (0.0, 0.0, 14.0, 0.0, 0.0, 0.0),                  # too short
               (0.0, 0.0, 24.0, 10.0, 0.0, 0.0)]
     return poses
