@@ -44,7 +44,7 @@ def special_poses(listing: str) -> list[tuple]:
         poses.append((0.0, 0.0, 20.0, 0.0, 0.0, 0.0))       # load all legs again in between
     poses += [(0.0, 0.0, 30.0, 0.0, 0.0, 0.0),                 # every leg too long: nothing loads
               (0.0, 0.0, 22.0, 0.0, 0.0, 0.0),
-              (6.0, 0.0, 19.0, 0.0, 0.0, 0.0),                  # corrected: a later leg too long
+              (0.2, -4.6, 21.9, 16.6, 6.8, 25.0),               # corrected: legs 0-2 load, leg 3 too long
               (0.0, 2.0, 23.0, 0.0, 0.0, 0.0),                  # printed: legs 0-3 load, leg 4 too long
               (0.0, 0.0, 14.0, 0.0, 0.0, 0.0),                  # too short
               (0.0, 0.0, 24.0, 10.0, 0.0, 0.0)]
