@@ -12,7 +12,8 @@ semantics and cycle counts and changes only how memory is reached:
   come from the bus's backing store directly: pages 0 and 1 are always RAM, and
   code runs from RAM or ROM (unmapped pages' backing store holds their open-bus
   value). Only code executed from an I/O page would see a difference. The
-  hottest zero-page instructions are single functions (FAST_ZERO_PAGE).
+  hottest instructions (zero-page loads, stores, shifts, binary ADC/SBC,
+  branches, immediates, register steps) are single functions (FAST_INSTRUCTIONS).
   `set_plain_access(True)` turns all this off while a debugger hooks pages 0/1.
 
 Undefined opcodes get a nonzero cycle count, so a runaway never freezes time.
@@ -26,10 +27,9 @@ CARRY, ZERO, NEGATIVE = MPU.CARRY, MPU.ZERO, MPU.NEGATIVE
 NZ = ZERO | NEGATIVE
 NZC = NZ | CARRY
 
-
-def _nz(value):
-    """The N and Z bits for a result byte."""
-    return value & NEGATIVE if value else ZERO
+# The N and Z bits of a result v are written out as (v & 0x80 if v else 0x02) in
+# the hot paths below: a helper call per instruction costs more than the test.
+# Likewise p & 0x7D clears N and Z, p & 0x7C clears N, Z and C there.
 
 
 class CPU(MPU):
@@ -191,28 +191,28 @@ class CPU(MPU):
 def _lda_zp(cpu):
     ram = cpu._ram
     v = cpu.a = ram[ram[cpu.pc]]
-    cpu.p = (cpu.p & ~NZ) | (v & 0x80 if v else 0x02)
+    cpu.p = (cpu.p & 0x7D) | (v & 0x80 if v else 0x02)
     cpu.pc += 1
 
 
 def _ldx_zp(cpu):
     ram = cpu._ram
     v = cpu.x = ram[ram[cpu.pc]]
-    cpu.p = (cpu.p & ~NZ) | (v & 0x80 if v else 0x02)
+    cpu.p = (cpu.p & 0x7D) | (v & 0x80 if v else 0x02)
     cpu.pc += 1
 
 
 def _ldy_zp(cpu):
     ram = cpu._ram
     v = cpu.y = ram[ram[cpu.pc]]
-    cpu.p = (cpu.p & ~NZ) | (v & 0x80 if v else 0x02)
+    cpu.p = (cpu.p & 0x7D) | (v & 0x80 if v else 0x02)
     cpu.pc += 1
 
 
 def _lda_zpx(cpu):
     ram = cpu._ram
     v = cpu.a = ram[(ram[cpu.pc] + cpu.x) & 0xFF]
-    cpu.p = (cpu.p & ~NZ) | (v & 0x80 if v else 0x02)
+    cpu.p = (cpu.p & 0x7D) | (v & 0x80 if v else 0x02)
     cpu.pc += 1
 
 
@@ -245,7 +245,7 @@ def _rol_zp(cpu):
     addr = ram[cpu.pc]
     old = ram[addr]
     v = ram[addr] = ((old << 1) | (cpu.p & CARRY)) & 0xFF
-    cpu.p = (cpu.p & ~NZC) | (old >> 7) | (v & 0x80 if v else 0x02)
+    cpu.p = (cpu.p & 0x7C) | (old >> 7) | (v & 0x80 if v else 0x02)
     cpu.pc += 1
 
 
@@ -254,7 +254,7 @@ def _ror_zp(cpu):
     addr = ram[cpu.pc]
     old = ram[addr]
     v = ram[addr] = (old >> 1) | ((cpu.p & CARRY) << 7)
-    cpu.p = (cpu.p & ~NZC) | (old & 1) | (v & 0x80 if v else 0x02)
+    cpu.p = (cpu.p & 0x7C) | (old & 1) | (v & 0x80 if v else 0x02)
     cpu.pc += 1
 
 
@@ -263,7 +263,7 @@ def _ror_zpx(cpu):
     addr = (ram[cpu.pc] + cpu.x) & 0xFF
     old = ram[addr]
     v = ram[addr] = (old >> 1) | ((cpu.p & CARRY) << 7)
-    cpu.p = (cpu.p & ~NZC) | (old & 1) | (v & 0x80 if v else 0x02)
+    cpu.p = (cpu.p & 0x7C) | (old & 1) | (v & 0x80 if v else 0x02)
     cpu.pc += 1
 
 
@@ -272,7 +272,7 @@ def _asl_zp(cpu):
     addr = ram[cpu.pc]
     old = ram[addr]
     v = ram[addr] = (old << 1) & 0xFF
-    cpu.p = (cpu.p & ~NZC) | (old >> 7) | (v & 0x80 if v else 0x02)
+    cpu.p = (cpu.p & 0x7C) | (old >> 7) | (v & 0x80 if v else 0x02)
     cpu.pc += 1
 
 
@@ -281,7 +281,7 @@ def _lsr_zp(cpu):
     addr = ram[cpu.pc]
     old = ram[addr]
     v = ram[addr] = old >> 1
-    cpu.p = (cpu.p & ~NZC) | (old & 1) | (v & 0x80 if v else 0x02)
+    cpu.p = (cpu.p & 0x7C) | (old & 1) | (v & 0x80 if v else 0x02)
     cpu.pc += 1
 
 
@@ -289,7 +289,7 @@ def _inc_zp(cpu):
     ram = cpu._ram
     addr = ram[cpu.pc]
     v = ram[addr] = (ram[addr] + 1) & 0xFF
-    cpu.p = (cpu.p & ~NZ) | (v & 0x80 if v else 0x02)
+    cpu.p = (cpu.p & 0x7D) | (v & 0x80 if v else 0x02)
     cpu.pc += 1
 
 
@@ -297,7 +297,7 @@ def _dec_zp(cpu):
     ram = cpu._ram
     addr = ram[cpu.pc]
     v = ram[addr] = (ram[addr] - 1) & 0xFF
-    cpu.p = (cpu.p & ~NZ) | (v & 0x80 if v else 0x02)
+    cpu.p = (cpu.p & 0x7D) | (v & 0x80 if v else 0x02)
     cpu.pc += 1
 
 
@@ -319,14 +319,14 @@ def _make_load_immediate(register):
     def load(cpu):
         v = cpu._ram[cpu.pc]
         setattr(cpu, register, v)
-        cpu.p = (cpu.p & ~NZ) | (v & 0x80 if v else 0x02)
+        cpu.p = (cpu.p & 0x7D) | (v & 0x80 if v else 0x02)
         cpu.pc += 1
     return load
 
 
 def _lda_imm(cpu):
     v = cpu.a = cpu._ram[cpu.pc]
-    cpu.p = (cpu.p & ~NZ) | (v & 0x80 if v else 0x02)
+    cpu.p = (cpu.p & 0x7D) | (v & 0x80 if v else 0x02)
     cpu.pc += 1
 
 
@@ -334,15 +334,68 @@ def _make_compare_immediate(register):
     def compare(cpu):
         r = getattr(cpu, register)
         v = cpu._ram[cpu.pc]
-        cpu.p = (cpu.p & ~NZC) | (CARRY if r >= v else 0) | (ZERO if r == v else 0) | ((r - v) & NEGATIVE)
+        cpu.p = (cpu.p & 0x7C) | (CARRY if r >= v else 0) | (ZERO if r == v else 0) | ((r - v) & NEGATIVE)
         cpu.pc += 1
     return compare
+
+
+def _make_step_register(register, delta):
+    """DEX/DEY/INX/INY."""
+    def step(cpu):
+        v = (getattr(cpu, register) + delta) & 0xFF
+        setattr(cpu, register, v)
+        cpu.p = (cpu.p & 0x7D) | (v & 0x80 if v else 0x02)
+    return step
+
+
+def _dex(cpu):
+    v = cpu.x = (cpu.x - 1) & 0xFF
+    cpu.p = (cpu.p & 0x7D) | (v & 0x80 if v else 0x02)
+
+
+def _operand_imm(cpu):
+    return cpu._ram[cpu.pc]
+
+
+def _operand_zp(cpu):
+    ram = cpu._ram
+    return ram[ram[cpu.pc]]
+
+
+def _operand_zpx(cpu):
+    ram = cpu._ram
+    return ram[(ram[cpu.pc] + cpu.x) & 0xFF]
+
+
+def _make_add(operand, py65_mode, subtract):
+    """ADC/SBC in binary mode; decimal mode goes to py65's opADC/opSBC."""
+    def add(cpu):
+        if cpu.p & 0x08:
+            mode = getattr(cpu, py65_mode)
+            (cpu.opSBC if subtract else cpu.opADC)(mode)
+            cpu.pc += 1
+            return
+        a = cpu.a
+        data = operand(cpu)
+        p = cpu.p
+        if subtract:
+            result = a + (data ^ 0xFF) + (p & 1)
+            overflow = (a ^ data) & (a ^ result) & 0x80
+        else:
+            result = a + data + (p & 1)
+            overflow = ~(a ^ data) & (a ^ result) & 0x80
+        p = (p & 0x3C) | (0x40 if overflow else 0) | (1 if result > 0xFF else 0)
+        result &= 0xFF
+        cpu.p = p | (result & 0x80 if result else 0x02)
+        cpu.a = result
+        cpu.pc += 1
+    return add
 
 
 _FAST_PATHS = ("ImmediateByte", "ZeroPageAddr", "ZeroPageXAddr", "ZeroPageYAddr", "IndirectXAddr",
                "IndirectYAddr", "AbsoluteAddr", "AbsoluteXAddr", "AbsoluteYAddr", "stPush", "stPop")
 
-FAST_ZERO_PAGE = {
+FAST_INSTRUCTIONS = {
     0xA5: _lda_zp, 0xA6: _ldx_zp, 0xA4: _ldy_zp, 0xB5: _lda_zpx,
     0x85: _sta_zp, 0x86: _stx_zp, 0x84: _sty_zp, 0x95: _sta_zpx,
     0x26: _rol_zp, 0x66: _ror_zp, 0x76: _ror_zpx, 0x06: _asl_zp, 0x46: _lsr_zp,
@@ -354,5 +407,13 @@ FAST_ZERO_PAGE = {
     0xA9: _lda_imm, 0xA2: _make_load_immediate("x"), 0xA0: _make_load_immediate("y"),
     0xC9: _make_compare_immediate("a"), 0xE0: _make_compare_immediate("x"),
     0xC0: _make_compare_immediate("y"),
+    0xCA: _dex, 0x88: _make_step_register("y", -1), 0xE8: _make_step_register("x", 1),
+    0xC8: _make_step_register("y", 1),
+    0x69: _make_add(_operand_imm, "ProgramCounter", False),
+    0xE9: _make_add(_operand_imm, "ProgramCounter", True),
+    0x65: _make_add(_operand_zp, "ZeroPageAddr", False),
+    0xE5: _make_add(_operand_zp, "ZeroPageAddr", True),
+    0x75: _make_add(_operand_zpx, "ZeroPageXAddr", False),
+    0xF5: _make_add(_operand_zpx, "ZeroPageXAddr", True),
 }
-CPU.instruct = [FAST_ZERO_PAGE.get(op, fn) for op, fn in enumerate(MPU.instruct)]
+CPU.instruct = [FAST_INSTRUCTIONS.get(op, fn) for op, fn in enumerate(MPU.instruct)]

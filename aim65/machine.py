@@ -176,7 +176,7 @@ class Machine:
         sched.stop_reason = None
         sched.limit = NEVER if max_cycles is None else cpu.processorCycles + max_cycles
         sched.refresh()
-        irq_sources = self.irq._sources
+        irq_sources = self.irq._sources      # the line's live set: non-empty while asserted
         breakpoints = self.breakpoints
         readers, ram = self.bus.readers, self.bus.ram
         instruct, cycletime, extracycles = cpu.instruct, cpu.cycletime, cpu.extracycles

@@ -25,17 +25,10 @@ nothing is ever scheduled.
 """
 from __future__ import annotations
 
+from aim65.ports import PortPins
+
 LINES = ("CA1", "CA2", "CB1", "CB2")
 
-
-
-def _merge(current: tuple[int, int], mask: int, levels: int, release: bool) -> tuple[int, int]:
-    """Outside drivers (mask, levels) after driving (or releasing) the pins in mask."""
-    old_mask, old_levels = current
-    mask &= 0xFF
-    if release:
-        return old_mask & ~mask & 0xFF, old_levels | mask
-    return old_mask | mask, (old_levels & ~mask | levels & mask) & 0xFF
 
 class _Side:
     """One half of the PIA: OR, DDR, CR, the C1 input and the C2 line."""
@@ -49,19 +42,15 @@ class _Side:
         self.c2_out = 1
 
 
-class PIA6520:
+class PIA6520(PortPins):
     def __init__(self, scheduler, irq=None, name: str = "PIA") -> None:
         self.scheduler = scheduler
         self.irq = irq
         self.name = name
         self.a = _Side()
         self.b = _Side()
-        self._port_listeners = {"A": [], "B": []}
-        self._write_listeners = []
+        self._init_ports()
         self._control_listeners = []
-        self._sources = {"A": None, "B": None}
-        self._ext = {"A": (0, 0xFF), "B": (0, 0xFF)}
-        self._reported = {"A": None, "B": None}
         self._irq_level = {"A": False, "B": False}
         self.reset()
 
@@ -75,28 +64,11 @@ class PIA6520:
         self._after_change(now)
 
     # ------------------------------------------------------------------ pins API
-
-    def add_port_listener(self, port: str, callback) -> None:
-        self._port_listeners[port].append(callback)
-        self._reported[port] = self.output_levels(port)
-
-    def add_write_listener(self, callback) -> None:
-        self._write_listeners.append(callback)
+    # (PortPins; write listeners get the register 0-3)
 
     def add_control_listener(self, callback) -> None:
         """callback(line, level, cycle) when the CA2/CB2 output level changes."""
         self._control_listeners.append(callback)
-
-    def set_input_source(self, port: str, fn) -> None:
-        self._sources[port] = fn
-
-    def set_input(self, port: str, mask: int, levels: int) -> None:
-        """Drive the pins in mask to levels from outside; other pins keep their drivers."""
-        self._ext[port] = _merge(self._ext[port], mask, levels, False)
-
-    def release_input(self, port: str, mask: int) -> None:
-        """Stop driving the pins in mask from outside (they float back to 1)."""
-        self._ext[port] = _merge(self._ext[port], mask, 0xFF, True)
 
     def output_levels(self, port: str) -> tuple[int, int]:
         side = self.a if port == "A" else self.b
@@ -197,16 +169,6 @@ class PIA6520:
 
     # ------------------------------------------------------------------ internals
 
-    def _pins(self, port: str, cycle) -> int:
-        levels, _ = self.output_levels(port)
-        mask, ext = self._ext[port]
-        levels &= ext | (~mask & 0xFF)
-        source = self._sources[port]
-        if source is not None and cycle is not None:
-            mask, ext = source(cycle)
-            levels &= (ext | ~mask) & 0xFF
-        return levels
-
     def _c2_strobe(self, port: str, now: int) -> None:
         side = self.a if port == "A" else self.b
         mode = (side.cr >> 3) & 7
@@ -231,9 +193,4 @@ class PIA6520:
                 self._irq_level[port] = level
                 if self.irq is not None:
                     self.irq.set(self.name + " " + port, level)
-            if self._port_listeners[port]:
-                levels = self.output_levels(port)
-                if levels != self._reported[port]:
-                    self._reported[port] = levels
-                    for callback in self._port_listeners[port]:
-                        callback(levels[0], levels[1], now)
+        self._notify_ports(now)

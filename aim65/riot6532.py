@@ -28,6 +28,8 @@ model reads `output_levels("A")` from its port-B input source, so it sees every 
 """
 from __future__ import annotations
 
+from aim65.ports import PortPins, merge_drivers
+
 NEVER = float("inf")
 
 DRA, DDRA, DRB, DDRB = 0, 1, 2, 3
@@ -35,26 +37,13 @@ DIVIDERS = (1, 8, 64, 1024)
 FLAG_TIMER, FLAG_PA7 = 0x80, 0x40
 
 
-
-def _merge(current: tuple[int, int], mask: int, levels: int, release: bool) -> tuple[int, int]:
-    """Outside drivers (mask, levels) after driving (or releasing) the pins in mask."""
-    old_mask, old_levels = current
-    mask &= 0xFF
-    if release:
-        return old_mask & ~mask & 0xFF, old_levels | mask
-    return old_mask | mask, (old_levels & ~mask | levels & mask) & 0xFF
-
-class RIOT6532:
+class RIOT6532(PortPins):
     def __init__(self, scheduler, irq=None, name: str = "RIOT") -> None:
         self.scheduler = scheduler
         self.irq = irq
         self.name = name
         self.ram = bytearray(128)
-        self._port_listeners = {"A": [], "B": []}
-        self._write_listeners = []
-        self._sources = {"A": None, "B": None}
-        self._ext = {"A": (0, 0xFF), "B": (0, 0xFF)}
-        self._reported = {"A": None, "B": None}
+        self._init_ports()
         # timer: counter reads _t_n0 at _t_t0, then decrements every _t_div cycles
         self._t_t0 = 0
         self._t_n0 = 0xFF
@@ -81,34 +70,13 @@ class RIOT6532:
         self._after_change(now)
 
     # ------------------------------------------------------------------ pins API
-
-    def add_port_listener(self, port: str, callback) -> None:
-        """callback(levels, driven, cycle) whenever the levels the RIOT drives on port change."""
-        self._port_listeners[port].append(callback)
-        self._reported[port] = self.output_levels(port)
-
-    def add_write_listener(self, callback) -> None:
-        """callback(register offset 0-31 of the I/O page, value, cycle) on every I/O write."""
-        self._write_listeners.append(callback)
-
-    def set_input_source(self, port: str, fn) -> None:
-        """fn(cycle) -> (mask, levels), asked at each read of the port; None removes it."""
-        self._sources[port] = fn
-
-    def set_input(self, port: str, mask: int, levels: int) -> None:
-        """Drive the pins in mask to levels from outside, now; a PA7 active edge sets its flag.
-
-        Pins outside mask keep their drivers."""
-        self._drive(port, mask, levels)
-
-    def release_input(self, port: str, mask: int) -> None:
-        """Stop driving the pins in mask from outside (they float back to 1)."""
-        self._drive(port, mask, 0xFF, release=True)
+    # (PortPins; write listeners get the register offset 0-31 of the I/O page)
 
     def _drive(self, port: str, mask: int, levels: int, release: bool = False) -> None:
+        """Outside drivers changed (set_input, release_input): a PA7 active edge sets its flag."""
         now = self.scheduler.now
         old = self._pins(port, None)
-        self._ext[port] = _merge(self._ext[port], mask, levels, release)
+        self._ext[port] = merge_drivers(self._ext[port], mask, levels, release)
         new = self._pins(port, None)
         if port == "A" and self._pa7_edge(old & 0x80, new & 0x80):
             self._after_change(now)
@@ -232,16 +200,6 @@ class RIOT6532:
 
     # ------------------------------------------------------------------ internals
 
-    def _pins(self, port: str, cycle) -> int:
-        levels, _ = self.output_levels(port)
-        mask, ext = self._ext[port]
-        levels &= ext | (~mask & 0xFF)
-        source = self._sources[port]
-        if source is not None and cycle is not None:
-            mask, ext = source(cycle)
-            levels &= (ext | ~mask) & 0xFF
-        return levels
-
     def _catch_up(self, now: int) -> None:
         if now >= self._t_timeout:
             self._t_flag_cycle = self._t_timeout
@@ -256,13 +214,7 @@ class RIOT6532:
             self._irq_level = level
             if self.irq is not None:
                 self.irq.set(self.name, level)
-        for port in ("A", "B"):
-            if self._port_listeners[port]:
-                levels = self.output_levels(port)
-                if levels != self._reported[port]:
-                    self._reported[port] = levels
-                    for callback in self._port_listeners[port]:
-                        callback(levels[0], levels[1], now)
+        self._notify_ports(now)
         want = self._t_timeout if self.timer_irq_enabled else NEVER
         current = self._event
         if current is not None and current[0] == want:

@@ -46,6 +46,8 @@ debugger), `release_input(port, mask)`, `control_level(line)`, `timer_value(n, c
 """
 from __future__ import annotations
 
+from aim65.ports import PortPins, merge_drivers
+
 NEVER = float("inf")
 
 # Register offsets
@@ -62,25 +64,13 @@ IRQ_CA2, IRQ_CA1, IRQ_SR, IRQ_CB2, IRQ_CB1, IRQ_T2, IRQ_T1 = 0x01, 0x02, 0x04, 0
 CONTROL_LINES = ("CA1", "CA2", "CB1", "CB2")
 
 
-
-def _merge(current: tuple[int, int], mask: int, levels: int, release: bool) -> tuple[int, int]:
-    """Outside drivers (mask, levels) after driving (or releasing) the pins in mask."""
-    old_mask, old_levels = current
-    mask &= 0xFF
-    if release:
-        return old_mask & ~mask & 0xFF, old_levels | mask
-    return old_mask | mask, (old_levels & ~mask | levels & mask) & 0xFF
-
-class VIA6522:
+class VIA6522(PortPins):
     def __init__(self, scheduler, irq=None, name: str = "user VIA") -> None:
         self.scheduler = scheduler
         self.irq = irq
         self.name = name
-        self._port_listeners = {"A": [], "B": []}
-        self._write_listeners = []
+        self._init_ports()
         self._control_listeners = []
-        self._sources = {"A": None, "B": None}
-        self._ext = {"A": (0, 0xFF), "B": (0, 0xFF)}      # eager input pins: (mask, levels)
         self._control_in = {line: 1 for line in CONTROL_LINES}
         # timers, latches and SR survive reset
         self.t1_latch = 0xFFFF
@@ -102,7 +92,6 @@ class VIA6522:
         self._event = {}            # timer name -> (cycle, token)
         self._due = NEVER
         self._irq_level = False
-        self._reported = {"A": None, "B": None}
         self._ca2_out = 1
         self._cb2_out = 1
         self.acr = self.pcr = self.ifr = self.ier = 0
@@ -154,35 +143,19 @@ class VIA6522:
 
     def add_port_listener(self, port: str, callback) -> None:
         """callback(levels, driven, cycle) whenever the levels the VIA drives on port change."""
-        self._port_listeners[port].append(callback)
-        self._reported[port] = self.output_levels(port)
+        super().add_port_listener(port, callback)
         self._reschedule(self.scheduler.now)
-
-    def add_write_listener(self, callback) -> None:
-        """callback(register 0-15, value, cycle) after every CPU write."""
-        self._write_listeners.append(callback)
 
     def add_control_listener(self, callback) -> None:
         """callback(line, level, cycle) when the CA2/CB2 output level changes."""
         self._control_listeners.append(callback)
 
-    def set_input_source(self, port: str, fn) -> None:
-        """fn(cycle) -> (mask, levels), asked at each read of the port; None removes it."""
-        self._sources[port] = fn
-
-    def set_input(self, port: str, mask: int, levels: int) -> None:
-        """Drive the pins in mask to levels from outside, now; other pins keep their drivers."""
-        self._drive(port, mask, levels)
-
-    def release_input(self, port: str, mask: int) -> None:
-        """Stop driving the pins in mask from outside (they float back to 1)."""
-        self._drive(port, mask, 0xFF, release=True)
-
     def _drive(self, port: str, mask: int, levels: int, release: bool = False) -> None:
+        """Outside drivers changed (set_input, release_input): a PB6 falling edge counts for T2."""
         now = self.scheduler.now
         self._catch_up(now)
         old = self._pins(port, None)
-        self._ext[port] = _merge(self._ext[port], mask, levels, release)
+        self._ext[port] = merge_drivers(self._ext[port], mask, levels, release)
         new = self._pins(port, None)
         if port == "B" and (old & 0x40) and not (new & 0x40) and (self.acr & 0x20):
             self._t2_pulse(now)
@@ -402,17 +375,6 @@ class VIA6522:
 
     # ------------------------------------------------------------------ ports
 
-    def _pins(self, port: str, cycle) -> int:
-        """Pin levels: latch on outputs, 1 on undriven inputs, wired-AND with outside drivers."""
-        levels, _ = self.output_levels(port)
-        mask, ext = self._ext[port]
-        levels &= ext | (~mask & 0xFF)
-        source = self._sources[port]
-        if source is not None and cycle is not None:
-            mask, ext = source(cycle)
-            levels &= (ext | ~mask) & 0xFF
-        return levels
-
     def _read_port_b(self, now: int) -> int:
         outputs = self.ddrb | (0x80 if self.acr & 0x80 else 0)
         inputs = self._irb_latch if self.acr & 0x02 else self._pins("B", now)
@@ -451,15 +413,6 @@ class VIA6522:
         # manual modes set the level; handshake/pulse idle high; inputs float high
         self._set_ca2_out(0 if ca2 == 6 else 1, now)
         self._set_cb2_out(0 if cb2 == 6 else 1, now)
-
-    def _notify_ports(self, cycle: int) -> None:
-        for port in ("A", "B"):
-            if self._port_listeners[port]:
-                now_levels = self.output_levels(port)
-                if now_levels != self._reported[port]:
-                    self._reported[port] = now_levels
-                    for callback in self._port_listeners[port]:
-                        callback(now_levels[0], now_levels[1], cycle)
 
     # ------------------------------------------------------------------ timers
 

@@ -208,3 +208,18 @@ def forward_kinematics(lengths, start, tol: float = 1e-10, max_iter: int = 100,
         m = _rotation(step[3:]) @ m
     raise ForwardKinematicsError(f"no convergence after {max_iter} iterations "
                                  f"(largest length error {residual:.3g} in)", residual, max_iter)
+
+
+def pose_difference(a, b) -> tuple[float, float]:
+    """(distance between the origins in inches, angle of the rotation between them in degrees).
+
+    Compare poses with this rather than angle by angle: near beta = 0 the z-x-z
+    alpha and gamma are ill-conditioned (a small rotation can move each by a lot
+    while their sum barely changes).
+    """
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    _, ma = _split(a)
+    _, mb = _split(b)
+    cosine = (np.trace(ma @ mb.T) - 1.0) / 2.0
+    return float(np.linalg.norm(a[:3] - b[:3])), float(np.degrees(np.arccos(np.clip(cosine, -1.0, 1.0))))

@@ -292,6 +292,7 @@ def test_for_next_semantics():
 def test_for_needs_a_simple_real_variable():
     assert session("FOR I%=1 TO 2\n").endswith("?SN ERROR\n")
     assert session("FOR I(0)=1 TO 2\n").endswith("?SN ERROR\n")
+    assert session("FOR A$=\"X\" TO 2\n").endswith("?SN ERROR\n")
 
 
 def test_next_in_a_loop_inside_a_gosub_and_return_drops_it():

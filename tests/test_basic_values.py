@@ -163,3 +163,14 @@ def test_fre_pos_peek():
 @pytest.mark.parametrize("expr, value", [("USR(1)", "?FC ERROR"), ("ATN(1)", "?FC ERROR")])
 def test_usr_and_atn_default_to_fc(expr, value):
     assert answers(f"PRINT {expr}") == [value]
+
+
+def test_get_does_not_wait_and_is_program_only():
+    # the trap harness reports no key down: "" and 0
+    got = answers('10 GET A$:GET B:PRINT LEN(A$);B\nRUN\nGET C')
+    assert got == [" 0  0 ", "?ID ERROR"]
+
+
+def test_input_needs_semicolon_after_prompt_and_direct_mode_is_illegal():
+    got = answers('10 INPUT "X",A\nRUN\nINPUT A\nDEF FNA(X)=1')
+    assert got == ["?SN ERROR IN  10", "?ID ERROR", "?ID ERROR"]

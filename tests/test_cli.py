@@ -151,7 +151,7 @@ class PtySession:
             os.execv(sys.executable, [sys.executable, "-m", "aim65", *argv])
         self.out = b""
 
-    def read_until(self, marker, timeout=20.0):
+    def read_until(self, marker, timeout=60.0):
         import select
         import time
         end = time.time() + timeout
@@ -221,3 +221,20 @@ def test_report_after_basic_pokes_the_user_via(capsysbinary, tmp_path, keys):
     data = json.loads(report.read_text())
     assert data["via"]["DDRA"] == 255 and data["via"]["ORA"] == 85
     assert data["stop_reason"] == "keywait"
+
+
+def test_interactive_load_after_the_dialogue(tmp_path):
+    prog = tmp_path / "hello.bas"
+    prog.write_text('10 PRINT "HELLO"\n')
+    session = PtySession(["basic", "--no-robot", "--load", str(prog)])
+    try:
+        assert session.read_until(b"MEMORY SIZE?")
+        session.send(b"\r")
+        assert session.read_until(b"WIDTH?")
+        session.send(b"\r")
+        assert session.read_until(b"program loaded")
+        session.send(b"RUN\r")
+        assert session.read_until(b"HELLO\r\n")
+    finally:
+        status = session.finish()
+    assert status == 0

@@ -44,7 +44,7 @@ def test_case(name):
 
 @pytest.mark.parametrize("name", THROUGH_CLI)
 def test_case_through_the_command_line(name):
-    proc = subprocess.run([sys.executable, "-m", "aim65", "basic", "--no-robot", "--max-cycles",
+    proc = subprocess.run([sys.executable, "-m", "aim65", "basic", "--max-cycles",
                            str(MAX_CYCLES), "--keys", str(FOLDER / f"{name}.keys")],
                           capture_output=True, timeout=300, cwd=REPO)
     assert proc.stdout.decode("latin-1") == expected(name)

@@ -9,7 +9,7 @@ import pytest
 from peripherals.commands import register_all
 from peripherals.kinematics import (
     BASE_JOINTS, PLATFORM_JOINTS, ForwardKinematicsError, euler_angles, euler_matrix,
-    forward_kinematics, impossible_pair, leg_counts, leg_lengths, platform_points,
+    forward_kinematics, impossible_pair, leg_counts, leg_lengths, platform_points, pose_difference,
 )
 
 rng = np.random.default_rng(1983)
@@ -144,3 +144,14 @@ def test_ik_command_text_and_json(capsys):
 def test_ik_command_bad_input_is_one_line_and_exit_2(argv, capsys):
     code, out, err = run_ik(argv, capsys)
     assert code == 2 and out == "" and len(err.strip().splitlines()) == 1
+
+
+def test_pose_difference_measures_translation_and_rotation():
+    assert pose_difference([0, 0, 20, 10, 0, 5], [3, 4, 20, 15, 0, 0]) == pytest.approx((5.0, 0.0), abs=1e-6)
+    assert pose_difference([0, 0, 20, 0, 0, 0], [0, 0, 20, 0, 7, 0])[1] == pytest.approx(7.0)
+    # Count truncation at a small beta: Euler angles move by ~1 degree, the rotation by ~0.5.
+    pose = np.array([1.0, -0.5, 21.0, 5.0, -4.0, 3.0])
+    reached = forward_kinematics((leg_counts(leg_lengths(pose)) + 496) / 32, pose)
+    assert np.abs(reached[3:] - pose[3:]).max() > 0.5
+    shift, turn = pose_difference(reached, pose)
+    assert shift < 0.05 and turn < 0.6
