@@ -10,6 +10,8 @@ A case is a list of steps (typed line, what follows its echo) or (typed, echo, o
 Genuine BASIC bugs are listed in basic/src/KNOWN_BUGS.md and marked xfail(strict).
 
 AIM65_QA_BASIC_SRC=<dir> runs the cases on a BASIC assembled from another source folder.
+Typing costs about 9 ms of CPU per key (the monitor's debounce), so the cases are grouped and
+kept short: the file needs about 25 s of CPU time.
 """
 from __future__ import annotations
 
@@ -321,7 +323,11 @@ def test_print_pre_break_and_width_wrap():
            ("PRINT \"12345678901234567890\";POS(0)", D("12345678901234567890\n 20 ")),
            ("PRINT \"12345678901234567890123\";POS(0)", D("12345678901234567890123 3 ")),
            ("PRINT TAB(25);POS(0)", D(" " * 25 + " 5 ")),
-           ("PRINT SPC(22);\"X\";POS(0)", D(" " * 22 + "X 3 "))])
+           ("PRINT SPC(22);\"X\";POS(0)", D(" " * 22 + "X 3 ")),
+           ("PRINT \"123456789012345678901234\";TAB(10);\"X\";POS(0)",
+            D("123456789012345678901234" + " " * 6 + "X 11 ")),
+           ("PRINT \"12345678901234567890\",1", D("12345678901234567890\n 1 ")),
+           ("PRINT SPC(19);\"AB\";POS(0)", D(" " * 19 + "AB 1 "))])
 
 
 def test_print_commas_tab_spc():
@@ -680,7 +686,9 @@ def test_input_and_data_item_terminators():
            ("20 READ B$,C$:PRINT \"[\";B$;\"][\";C$;\"]\"", ""), ("30 DATA \"AB\" ,X  ", ""),
            ("RUN 20", D("[AB][X  ]")), ("30 DATA \"AB\"C", ""), ("RUN 20", E("SN", 30)),
            ("40 INPUT A%:PRINT A%", ""), ("RUN 40", "? "), ("-1.5", D("-2 ")), ("RUN 40", "? "),
-           ("40000", E("FC", 40))])
+           ("40000", E("FC", 40)),
+           ("50 INPUT A,B,C:PRINT A;B;C:INPUT D$,E$:PRINT \"[\";D$;\"][\";E$;\"]\"", ""), ("RUN 50", "? "),
+           ("1,,3", nums(1, 0, 3) + "\n? "), ("  \"X\"  ,A\"B", D("[X][A\"B]"))])
 
 
 def test_line_number_syntax_and_numbers():
@@ -749,7 +757,9 @@ def test_rounding_of_operands_and_arguments():
            ("PRINT INT(1/49*49);INT(-1/3*3);1/49*49;-1/3*3", D(" 0 -2  1 -1 ")),
            ("DIM A(1):A(1)=7:PRINT A(1/49*49);A(1)", D(nums(0, 7))),
            ("PRINT \"A\";SPC(1/49*49);\"B\"", D("AB")),
-           ("A=1/47:PRINT STR$(1/47);STR$(A)", D(" .0212765957 .0212765958"))])
+           ("A=1/47:PRINT STR$(1/47);STR$(A)", D(" .0212765957 .0212765958")),
+           # math 6: the unrounded right side of a relation is compared as if rounded
+           ("PRINT A=1/47;1/47=A;1/3=1/3;A<1/47;A>1/47", D("-1 -1 -1  0  0 "))])
 
 
 def test_dialogue_other_answers():
@@ -760,10 +770,6 @@ def test_dialogue_other_answers():
     same(run(keys), want)
 
 
-WIDTH_BUG = "WIDTH? answered with a non-number gives ?SN and restarts the dialogue"
-
-
-@bug(WIDTH_BUG)
 def test_width_non_number_is_asked_again():
     # section 2: a WIDTH reply must be a number 16-255, otherwise WIDTH? is asked again (only a
     # MEMORY SIZE non-number gives ?SN and repeats the cold start)
