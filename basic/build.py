@@ -21,14 +21,13 @@ def basic_rom() -> Rom:
 
 
 LEAD_NOTE = """\
-NOTE FROM THE LEAD (all BASIC parts): conformance passes; two goals remain.
- 1. SIZE: the ROM must fit 8 KiB ($B000-$CFFF). Run `python -m basic.size` and get
-    your part within its budget in basic/src/README.md ("Size budget").
- 2. SPEED: `python benchmarks/basic_cycles.py` must show every ratio <= 1.0
-    (at 20:20: BM1 1.16, BM3 1.46, BM4 1.39, BM5 1.36, BM6 1.28, BM7 1.12, BM8 1.37).
-    The float core (FMULT/FDIVT/FADDT, normalise, MOVFM/MOVMF), the statement
-    loop/CHRGET/NEXT and PTRGET/FIN of constants are the hot paths.
- Keep every conformance case passing (`python -m basic.conformance --machine`)."""
+NOTE FROM THE LEAD (21:10, all BASIC parts): conformance passes and SPEED IS MET
+(every benchmarks/basic_cycles.py ratio <= 1.0: keep it so). ONE GOAL REMAINS:
+ SIZE: the ROM must fit 8 KiB ($B000-$CFFF); at 21:10 it is about 900 bytes over.
+ Every part cuts what it can (`python -m basic.size`): cold code first (errors,
+ dialogues, FOUT, conversions, DEF/FN, INPUT, arrays, constants), shared tails,
+ table-driven code; the hot paths stay as fast. Keep every conformance case
+ passing (`python -m basic.conformance --machine`) and every test green."""
 
 
 def lead_note() -> str:
