@@ -193,4 +193,5 @@ class PIA6520(PortPins):
                 self._irq_level[port] = level
                 if self.irq is not None:
                     self.irq.set(self.name + " " + port, level)
-        self._notify_ports(now)
+        if self._watched:
+            self._notify_ports(now)

@@ -11,10 +11,12 @@ bits, 1 elsewhere) and calls `_init_ports()` in its constructor. This module giv
     outside drivers (the input source only when cycle is not None, i.e. at a read);
     undriven inputs read 1;
   - listeners: `add_port_listener(port, cb(levels, driven, cycle))`, told by
-    `_notify_ports` only when (levels, driven) has changed, and
+    `_notify_ports` only when (levels, driven) has changed (`_watched` lists the
+    ports that have listeners), and
     `add_write_listener(cb(register, value, cycle))`, which the chip calls itself.
 """
 from __future__ import annotations
+
 
 def merge_drivers(current: tuple[int, int], mask: int, levels: int, release: bool) -> tuple[int, int]:
     """Outside drivers (mask, levels) after driving (or releasing) the pins in mask."""
@@ -34,6 +36,7 @@ class PortPins:
         self._sources = {"A": None, "B": None}
         self._ext = {"A": (0, 0xFF), "B": (0, 0xFF)}      # eager input pins: (mask, levels)
         self._reported = {"A": None, "B": None}
+        self._watched = ()          # the ports with listeners, in order A, B (empty: skip notifying)
 
     # ------------------------------------------------------------------ pins API
 
@@ -41,6 +44,7 @@ class PortPins:
         """callback(levels, driven, cycle) whenever the levels the chip drives on port change."""
         self._port_listeners[port].append(callback)
         self._reported[port] = self.output_levels(port)
+        self._watched = tuple(p for p in ("A", "B") if self._port_listeners[p])
 
     def add_write_listener(self, callback) -> None:
         """callback(register, value, cycle) after every CPU write (registers as the chip numbers them)."""
@@ -58,8 +62,10 @@ class PortPins:
         """Stop driving the pins in mask from outside (they float back to 1)."""
         self._drive(port, mask, 0xFF, release=True)
 
-    def output_levels(self, port: str) -> tuple[int, int]:   # pragma: no cover - each chip has its own
-        """(levels, driven): driven = the bits the chip drives, levels = their levels, others 1."""
+    def output_levels(self, port: str) -> tuple[int, int]:
+        """(levels, driven): driven = the bits the chip drives, levels = their levels, others 1.
+
+        Each chip defines its own."""
         raise NotImplementedError
 
     # ------------------------------------------------------------------ internals
@@ -80,11 +86,12 @@ class PortPins:
         return levels
 
     def _notify_ports(self, cycle: int) -> None:
-        """Tell each port's listeners the driven levels, if they changed since last told."""
-        for port in ("A", "B"):
-            if self._port_listeners[port]:
-                levels = self.output_levels(port)
-                if levels != self._reported[port]:
-                    self._reported[port] = levels
-                    for callback in self._port_listeners[port]:
-                        callback(levels[0], levels[1], cycle)
+        """Tell each port's listeners the driven levels, if they changed since last told.
+
+        Hot (every register write): callers may skip the call while `_watched` is empty."""
+        for port in self._watched:
+            levels = self.output_levels(port)
+            if levels != self._reported[port]:
+                self._reported[port] = levels
+                for callback in self._port_listeners[port]:
+                    callback(levels[0], levels[1], cycle)

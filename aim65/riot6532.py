@@ -214,7 +214,8 @@ class RIOT6532(PortPins):
             self._irq_level = level
             if self.irq is not None:
                 self.irq.set(self.name, level)
-        self._notify_ports(now)
+        if self._watched:
+            self._notify_ports(now)
         want = self._t_timeout if self.timer_irq_enabled else NEVER
         current = self._event
         if current is not None and current[0] == want:

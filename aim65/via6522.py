@@ -533,7 +533,8 @@ class VIA6522(PortPins):
             self._irq_level = level
             if self.irq is not None:
                 self.irq.set(self.name, level)
-        self._notify_ports(now)
+        if self._watched:
+            self._notify_ports(now)
         self._reschedule(now)
 
     def _reschedule(self, now: int) -> None:

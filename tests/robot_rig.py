@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import io
 
+from chip_rigs import FakeCpu
+
 from aim65.scheduler import Scheduler
 from aim65.via6522 import VIA6522
 from peripherals.robot import Robot
@@ -11,14 +13,10 @@ from peripherals.robot import Robot
 ORB, ORA, DDRB, DDRA = 0xA000, 0xA001, 0xA002, 0xA003
 
 
-class CycleCounter:
-    processorCycles = 0
-
-
 class Rig:
     def __init__(self, trace: bool = False, **robot_options) -> None:
         self.scheduler = Scheduler()
-        self.cpu = CycleCounter()
+        self.cpu = FakeCpu()
         self.scheduler.cpu = self.cpu
         self.via = VIA6522(self.scheduler)
         self.trace = io.StringIO() if trace else None

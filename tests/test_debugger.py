@@ -252,7 +252,8 @@ delete
 bstep
 quit
 """.format(trace=tmp_path / "trace.txt")
-    out = run_debug(tmp_path, script, "\n\nRUN\n0,0,20,0,0,0\n", "--basic", "--load", str(prog), "--pps", "500")
+    out = run_debug(tmp_path, script, "\n\nRUN\n0,0,20,0,0,0\n",
+                    "--basic", "--load", str(prog), "--pps", "500")
     assert "[bline]" in out and "line 520" in out
     expected = run_listing((0, 0, 20, 0, 0, 0), "printed").counts
     lines = out.splitlines()

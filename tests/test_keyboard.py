@@ -1,14 +1,11 @@
 """The keyboard: the matrix, chords for each character, and the idle-poll/hold typing model."""
 import pytest
+from chip_rigs import FakeCpu
 from machine_rigs import EMPTY_BASIC, KEY_ECHO, assemble_monitor
 
 from aim65.keyboard import CTRL, F1, HOLD_CYCLES, LSHIFT, MATRIX, RETURN, Keyboard, chord_for
 from aim65.machine import Machine
 from aim65.scheduler import Scheduler
-
-
-class Clock:
-    processorCycles = 0
 
 
 class FakeRiot:
@@ -26,7 +23,7 @@ class FakeRiot:
 
 def keyboard():
     sched = Scheduler()
-    sched.cpu = Clock()
+    sched.cpu = FakeCpu()
     kb = Keyboard(sched)
     riot = FakeRiot()
     kb.attach(riot)

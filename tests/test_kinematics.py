@@ -1,12 +1,11 @@
 """Chapter III inverse kinematics, forward kinematics by Newton, and the ik command."""
-import argparse
 import json
 import math
 
 import numpy as np
 import pytest
+from command_rigs import run_subcommand
 
-from peripherals.commands import register_all
 from peripherals.kinematics import (
     BASE_JOINTS, PLATFORM_JOINTS, ForwardKinematicsError, euler_angles, euler_matrix,
     forward_kinematics, impossible_pair, leg_counts, leg_lengths, platform_points, pose_difference,
@@ -120,12 +119,7 @@ def test_euler_angles_picks_the_triple_nearest_the_start():
 
 
 def run_ik(argv, capsys):
-    parser = argparse.ArgumentParser(prog="aim65")
-    register_all(parser.add_subparsers())
-    args = parser.parse_args(["ik", *argv])
-    code = args.func(args)
-    out, err = capsys.readouterr()
-    return code, out, err
+    return run_subcommand("ik", argv, capsys)
 
 
 def test_ik_command_text_and_json(capsys):

@@ -1,24 +1,15 @@
 """The 6520 PIA model: DDR select, ports, control lines, flags, IRQA/IRQB."""
 import pytest
+from chip_rigs import chip_rig
 
-from aim65.irq import IrqLine
 from aim65.pia6520 import PIA6520
-from aim65.scheduler import Scheduler
 
 RA, CRA, RB, CRB = 0xAC00, 0xAC01, 0xAC02, 0xAC03
 
 
-class FakeCpu:
-    def __init__(self):
-        self.processorCycles = 0
-
-
 @pytest.fixture
 def rig():
-    sched = Scheduler()
-    sched.cpu = FakeCpu()
-    irq = IrqLine(sched)
-    return sched, irq, PIA6520(sched, irq)
+    return chip_rig(PIA6520)
 
 
 def monitor_setup(pia):

@@ -1,27 +1,13 @@
 """The 6532 RIOT model: RAM, ports, interval timer, PA7 edge detect, IRQ line."""
 import pytest
+from chip_rigs import at, chip_rig
 
-from aim65.irq import IrqLine
 from aim65.riot6532 import RIOT6532
-from aim65.scheduler import Scheduler
-
-
-class FakeCpu:
-    def __init__(self):
-        self.processorCycles = 0
 
 
 @pytest.fixture
 def rig():
-    sched = Scheduler()
-    sched.cpu = FakeCpu()
-    irq = IrqLine(sched)
-    return sched, irq, RIOT6532(sched, irq)
-
-
-def at(sched, cycle):
-    sched.cpu.processorCycles = cycle
-    sched.run_due()
+    return chip_rig(RIOT6532)
 
 
 def test_ram_128_bytes(rig):

@@ -1,31 +1,15 @@
 """The 6522 VIA model: registers, ports, timers, shift register, handshakes, IRQ line."""
 import pytest
+from chip_rigs import at, chip_rig
 
-from aim65.irq import IrqLine
-from aim65.scheduler import Scheduler
 from aim65.via6522 import VIA6522
 
 BASE = 0xA000
 
 
-class FakeCpu:
-    def __init__(self):
-        self.processorCycles = 0
-
-
 @pytest.fixture
 def rig():
-    sched = Scheduler()
-    sched.cpu = FakeCpu()
-    irq = IrqLine(sched)
-    via = VIA6522(sched, irq, name="via")
-    return sched, irq, via
-
-
-def at(sched, cycle):
-    """Advance emulated time to cycle and run due events (as the run loop would)."""
-    sched.cpu.processorCycles = cycle
-    sched.run_due()
+    return chip_rig(VIA6522, name="via")
 
 
 # ---------------------------------------------------------------- ports

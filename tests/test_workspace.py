@@ -1,12 +1,11 @@
 """Range-of-motion sections against section 6-2's statements and a plain loop."""
-import argparse
 import json
 
 import numpy as np
 import pytest
+from command_rigs import run_subcommand
 
 from peripherals import workspace as ws
-from peripherals.commands import register_all
 
 
 @pytest.fixture(scope="module")
@@ -106,12 +105,7 @@ def test_parse_errors():
 
 
 def run_command(argv, capsys):
-    parser = argparse.ArgumentParser(prog="aim65")
-    register_all(parser.add_subparsers())
-    args = parser.parse_args(["workspace", *argv])
-    code = args.func(args)
-    out, err = capsys.readouterr()
-    return code, out, err
+    return run_subcommand("workspace", argv, capsys)
 
 
 def test_command_text_json_and_errors(capsys):
