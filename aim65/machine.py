@@ -87,7 +87,7 @@ class Machine:
                                         (MONITOR_ORIGIN, MONITOR_SIZE, monitor, "monitor")):
             image, labels = _image_and_labels(rom)
             if what == "BASIC" and basic_rom is None:
-                size = len(image)   # ours: TEMPORARILY up to 12 KiB while it is slimmed (lead)
+                size = len(image)   # ours is still over 8 KiB and runs on into $D000
             if len(image) != size:
                 raise ValueError(f"{what} ROM must be {size} bytes, not {len(image)}")
             self.bus.map_rom(origin, image)

@@ -11,7 +11,7 @@ from aim65.rombuild import Rom, assemble
 
 SRC = Path(__file__).resolve().parent / "src"
 ORIGIN = 0xB000
-SIZE = 0x3000   # TEMPORARY 12 KiB while the parts shrink to 8 KiB (see src/README.md)
+SIZE = 0x3000   # our ROM is still over 8 KiB: it runs on into $D000 (see src/README.md)
 FINAL_SIZE = 0x2000
 
 
