@@ -57,8 +57,6 @@ def main(argv=None) -> int:
                 print("   ", repr(line))
     total = len(cases(names))
     print(f"{total - failed} passed, {failed} failed")
-    from basic.build import lead_note
-    print(lead_note())
     return 1 if failed else 0
 
 

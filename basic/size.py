@@ -4,6 +4,7 @@
 """
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import tempfile
@@ -27,7 +28,7 @@ def main() -> int:
     master = (SRC / "basic.oph").read_text()
     unpadded = "\n".join(line for line in master.splitlines() if not line.strip().startswith(".advance"))
     with tempfile.TemporaryDirectory() as tmp:
-        main_file = SRC / "_size_probe.oph"
+        main_file = SRC / f"_size_probe_{os.getpid()}.oph"   # one per process: people run this at once
         main_file.write_text(unpadded + "\n_rom_end:\n")
         try:
             mapf = Path(tmp) / "b.map"
