@@ -195,11 +195,7 @@ class ProfilingHarness(TrapHarness):
                     edges = {}
                 if self.waiting:
                     break
-                lo = cpu.memory[0x100 + ((cpu.sp + 1) & 0xFF)]
-                hi = cpu.memory[0x100 + ((cpu.sp + 2) & 0xFF)]
-                cpu.sp = (cpu.sp + 2) & 0xFF
-                cpu.pc = ((hi << 8) | lo) + 1 & 0xFFFF
-                cpu.processorCycles += 6
+                self.return_from_trap()
                 if measuring:
                     cyc[1] += 6
                     ins[1] += 1

@@ -88,14 +88,19 @@ class TrapHarness:
                 handler()
                 if self.waiting:
                     break
-                lo = cpu.memory[0x100 + ((cpu.sp + 1) & 0xFF)]
-                hi = cpu.memory[0x100 + ((cpu.sp + 2) & 0xFF)]
-                cpu.sp = (cpu.sp + 2) & 0xFF
-                cpu.pc = ((hi << 8) | lo) + 1 & 0xFFFF
-                cpu.processorCycles += 6
+                self.return_from_trap()
                 continue
             cpu.step()
         return "".join(self.out)
+
+    def return_from_trap(self) -> None:
+        """The RTS that ends a trapped monitor routine (6 cycles, as the real one's RTS)."""
+        cpu = self.cpu
+        lo = cpu.memory[0x100 + ((cpu.sp + 1) & 0xFF)]
+        hi = cpu.memory[0x100 + ((cpu.sp + 2) & 0xFF)]
+        cpu.sp = (cpu.sp + 2) & 0xFF
+        cpu.pc = ((hi << 8) | lo) + 1 & 0xFFFF
+        cpu.processorCycles += 6
 
 
 def run_keys(rom: bytes, keys: str, ram_kib: int = 4, max_cycles: int = 60_000_000) -> str:
