@@ -125,7 +125,8 @@ class TerminalSession:
             self.read_available(0)
             self.show_status()
             if reason == "keywait":
-                if program is not None and self.returns_typed >= 2:
+                # the dialogue is over only once BASIC has taken both RETURNs from the queue
+                if program is not None and self.returns_typed >= 2 and not machine.keyboard.queue:
                     self._load(program)
                     program = None
                 self.wait_for_key()
