@@ -18,7 +18,8 @@ HELP = {
     "step": ("step [N]", "execute N instructions (default 1)"),
     "next": ("next", "step over a JSR: run until the subroutine returns"),
     "finish": ("finish", "run until the current subroutine returns (RTS/RTI)"),
-    "continue": ("continue [CYCLES]", "run until a breakpoint, watch, key wait or the cycle limit"),
+    "continue": ("continue [CYCLES]", "run until a breakpoint, watch or the cycle limit (at a terminal typed "
+                 "keys go to the AIM, Ctrl-C stops; from a script: also at a key wait)"),
     "until": ("until ADDR", "run until PC reaches ADDR"),
     "break": ("break [ADDR|LABEL [if COND] [count N]] | break load [K] | break pb4",
               "stop before ADDR (optionally when COND holds, from the N-th hit on); on a controller "
@@ -47,6 +48,7 @@ HELP = {
     "help": ("help [COMMAND]", "this help"),
     "quit": ("quit", "leave the debugger"),
 }
+LIVE_SLICE = 100_000     # cycles between looks at the terminal during a live continue
 ALIASES = {"s": "step", "n": "next", "fin": "finish", "c": "continue", "cont": "continue", "u": "until",
            "b": "break", "w": "watch", "d": "delete", "r": "registers", "reg": "registers", "m": "mem",
            "x": "mem", "f": "fill", "dis": "disasm", "hist": "history", "t": "trace", "cy": "cycles",
@@ -62,6 +64,7 @@ class Console:
         self.basic = BasicView(self.m.peek)
         self._shown = len(self.m.transcript)
         self.quit = False
+        self.live = False          # interact(): continue runs with the terminal attached
 
     # -- helpers -------------------------------------------------------------
 
@@ -131,6 +134,7 @@ class Console:
             self.execute(line)
 
     def interact(self) -> None:
+        self.live = True
         try:
             import readline  # noqa: F401 - history and line editing for input()
         except ImportError:
@@ -157,7 +161,56 @@ class Console:
         self._report(self.dbg.finish())
 
     def do_continue(self, args):
-        self._report(self.dbg.cont(int(args[0]) if args else None))
+        limit = int(args[0]) if args else None
+        if self.live:
+            self._report(self._continue_live(limit))
+        else:
+            self._report(self.dbg.cont(limit))
+
+    def _continue_live(self, max_cycles):
+        """continue at a terminal: what the program prints appears as it runs, typed keys go
+        to the AIM's keyboard, and a key wait sleeps until the user types; Ctrl-C stops."""
+        import os
+        import select
+        import termios
+        import tty
+
+        fd = sys.stdin.fileno()
+        saved = termios.tcgetattr(fd)
+        tty.setcbreak(fd)                      # keys one by one, no echo; Ctrl-C still a signal
+        keyboard = self.m.keyboard
+        end = None if max_cycles is None else self.m.cycles + max_cycles
+        try:
+            while True:
+                chunk = LIVE_SLICE if end is None else max(1, min(LIVE_SLICE, end - self.m.cycles))
+                stop = self.dbg.cont(chunk)
+                self._flush_live()
+                if stop.reason not in ("limit", "keywait"):
+                    return stop
+                if end is not None and self.m.cycles >= end:
+                    return stop
+                wait = None if stop.reason == "keywait" and not keyboard.queue else 0
+                try:
+                    while select.select([fd], [], [], wait)[0]:
+                        data = os.read(fd, 256)
+                        if not data:
+                            return stop
+                        text = data.decode("latin-1").replace("\r", "\n").replace("\b", "\x7f")
+                        keyboard.type(text)
+                        wait = 0
+                except KeyboardInterrupt:
+                    return self.dbg._stop("interrupt", "Ctrl-C")
+        finally:
+            termios.tcsetattr(fd, termios.TCSADRAIN, saved)
+            self._shown = len(self.m.transcript)
+
+    def _flush_live(self) -> None:
+        text = self.m.transcript
+        new = text[self._shown:] if len(text) >= self._shown else text
+        self._shown = len(text)
+        if new:
+            self.out.write(new.replace("\b", "\b \b"))
+            self.out.flush()
 
     def do_until(self, args):
         self._report(self.dbg.until(self._addr(args[0])))
