@@ -23,22 +23,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from aim65.rombuild import _source_hash, assemble, cache_dir
+from basic.size import PARTS
 from basic.trapharness import OUTPUT, TrapHarness
 
 SRC = Path(__file__).resolve().parent / "src"
 ORIGIN, SIZE = 0xB000, 0x3000
 ZP_CODE = {"CHRGET": (0xBF, 0xC5), "CHRGOT": (0xC5, 0xD7)}
-PART = {}
-for _part, _stems in {
-    "A": ["header", "tokens", "coldstart", "chrget", "output", "lineinput", "crunch", "program", "list",
-          "statements", "flow", "fornext", "memory", "loadsave", "errors"],
-    "B": ["eval", "variables", "strings", "garbage", "print", "input", "let", "deffn", "functions",
-          "strfuncs"],
-    "C": ["floatcore", "floatmuldiv", "floatcompare", "floatconv", "fin", "fout", "floatconst"],
-    "D": ["polynomial", "logexp", "power", "trig", "rnd"],
-}.items():
-    for _s in _stems:
-        PART[_s + ".oph"] = _part
+# source file -> part, from the one table of parts (basic/size.py)
+PART = {stem + ".oph": part for part, stems in PARTS.items() for stem in stems}
 
 
 @dataclass
