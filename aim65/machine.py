@@ -86,8 +86,6 @@ class Machine:
         for origin, size, rom, what in ((BASIC_ORIGIN, BASIC_SIZE, basic, "BASIC"),
                                         (MONITOR_ORIGIN, MONITOR_SIZE, monitor, "monitor")):
             image, labels = _image_and_labels(rom)
-            if what == "BASIC" and basic_rom is None:
-                size = len(image)   # ours is still over 8 KiB and runs on into $D000
             if len(image) != size:
                 raise ValueError(f"{what} ROM must be {size} bytes, not {len(image)}")
             self.bus.map_rom(origin, image)

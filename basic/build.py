@@ -11,8 +11,7 @@ from aim65.rombuild import Rom, assemble
 
 SRC = Path(__file__).resolve().parent / "src"
 ORIGIN = 0xB000
-SIZE = 0x3000   # our ROM is still over 8 KiB: it runs on into $D000 (see src/README.md)
-FINAL_SIZE = 0x2000
+SIZE = 0x2000   # the genuine ROM's 8 KiB, $B000-$CFFF
 
 
 @lru_cache(maxsize=1)
@@ -23,5 +22,4 @@ def basic_rom() -> Rom:
 if __name__ == "__main__":
     rom = basic_rom()
     used = len(rom.image.rstrip(b"\x00"))
-    state = "fits" if used <= FINAL_SIZE else f"OVER the 8 KiB ROM by {used - FINAL_SIZE} bytes"
-    print(f"BASIC ROM: {used} bytes used of {FINAL_SIZE} ({state})")
+    print(f"BASIC ROM: {used} bytes used of {SIZE} ({SIZE - used} free)")

@@ -27,7 +27,7 @@ from basic.size import PARTS
 from basic.trapharness import OUTPUT, TrapHarness
 
 SRC = Path(__file__).resolve().parent / "src"
-ORIGIN, SIZE = 0xB000, 0x3000
+ORIGIN, SIZE = 0xB000, 0x2000
 ZP_CODE = {"CHRGET": (0xBF, 0xC5), "CHRGOT": (0xC5, 0xD7)}
 # source file -> part, from the one table of parts (basic/size.py)
 PART = {stem + ".oph": part for part, stems in PARTS.items() for stem in stems}

@@ -1,4 +1,4 @@
-"""Size of each BASIC source file and part in the assembled ROM (works even when it is over 8 KiB).
+"""Size of each BASIC source file and part in the assembled ROM (it works even if the code outgrows 8 KiB).
 
     python -m basic.size
 """
@@ -21,7 +21,7 @@ PARTS = {
     "C": ["floatcore", "floatmuldiv", "floatcompare", "floatconv", "fin", "fout", "floatconst"],
     "D": ["polynomial", "logexp", "power", "trig", "rnd"],
 }
-BUDGET = {"A": 2850, "B": 3100, "C": 1450, "D": 780}
+BUDGET = {"A": 2650, "B": 3200, "C": 1580, "D": 740}   # sum 8170 of the 8192
 
 
 def main() -> int:

@@ -23,4 +23,7 @@ def test_totals_add_up_to_the_measured_cycles():
     names = {r.name: r for r in p.routines}
     assert names["FMULTT"].cycles > 0 and names["NEWSTT"].entries >= 40
     assert names["CHRGET"].calls > 0
-    assert "FMULTT" in profile.report(p, top=10)
+    hottest = sorted(p.routines, key=lambda r: r.cycles, reverse=True)
+    top10 = profile.report(p, top=10)
+    assert hottest[0].name in top10 and hottest[9].name in top10
+    assert "FMULTT" in profile.report(p, top=len(p.routines))
