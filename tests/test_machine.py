@@ -180,6 +180,15 @@ def test_rom_size_is_checked():
         Machine(basic_rom=bytes(100), monitor_rom=assemble_monitor(KEY_ECHO))
 
 
+def test_our_basic_fills_the_genuine_8k_rom_and_leaves_the_d000_socket_empty():
+    from basic.build import basic_rom
+    image = basic_rom().image
+    assert len(image) == 0x2000
+    m = Machine()
+    assert [m.peek(0xB000 + i) for i in range(0, 0x2000, 0x101)] == list(image[::0x101])
+    assert m.peek(0xD000) == 0xD0 and m.peek(0xDFFF) == 0xDF   # unmapped: the address's high byte
+
+
 def test_our_monitor_boots_to_its_prompt():
     m = Machine(basic_rom=EMPTY_BASIC)
     assert m.boot_monitor() == "keywait"
