@@ -15,7 +15,7 @@ from aim65.rombuild import OPHIS_SHIM
 SRC = Path(__file__).resolve().parent / "src"
 PARTS = {
     "A": ["header", "tokens", "coldstart", "chrget", "output", "lineinput", "crunch", "program", "list",
-          "statements", "flow", "fornext", "memory", "loadsave", "errors"],
+          "statements", "flow", "fornext", "memory", "loadsave", "errors", "fixedfc"],
     "B": ["eval", "variables", "strings", "garbage", "print", "input", "let", "deffn", "functions",
           "strfuncs"],
     "C": ["floatcore", "floatmuldiv", "floatcompare", "floatconv", "fin", "fout", "floatconst"],

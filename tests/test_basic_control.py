@@ -63,11 +63,19 @@ def test_cold_start_page_zero_setup():
     assert m[0x12] == 20 and m[0x13] == 10
     assert (m[0x73], m[0x74]) == (0x12, 0x02) and m[0x211] == 0
     assert peek(h, 0xD7, 4) == [0x80, 0x4F, 0xC7, 0x52]
-    fcerr = basic_rom().labels["FCERR"]
-    for vec in (0x03, 0xBB):
-        assert peek(h, vec, 3) == [0x4C, fcerr & 0xFF, fcerr >> 8]
+    for vec in (0x03, 0xBB):                           # USR and ATN: JMP $BF87, as the genuine ROM
+        assert peek(h, vec, 3) == [0x4C, 0x87, 0xBF]
+    assert basic_rom().image[0xBF87 - 0xB000:0xBF8A - 0xB000] == bytes(
+        [0x4C, basic_rom().labels["FCERR"] & 0xFF, basic_rom().labels["FCERR"] >> 8])
     assert m[0x00] == 0x4C and m[0x01] | m[0x02] << 8 == basic_rom().labels["CRDO"]
     assert (m[0x7F], m[0x80]) == (0x00, 0x10)          # MEMSIZ = $1000 with 4K
+
+
+def test_usr_and_atn_default_to_the_genuine_fc_entry():
+    out = session("PRINT PEEK(4);PEEK(5);PEEK(188);PEEK(189)\nPRINT ATN(1)\n"
+                  "POKE 4,0:POKE 5,0:POKE 4,135:POKE 5,191:PRINT USR(1)\n")
+    assert out.split("\n")[1] == " 135  191  135  191 "
+    assert out.count("?FC ERROR") == 2
 
 
 def test_memory_probe_stops_at_a000():

@@ -150,6 +150,13 @@ def test_read_data_and_restore():
     assert answers(prog) == [" 1 A,BX Y 20 ", " 1 ", "?SN ERROR IN  10"]
 
 
+def test_restore_follows_a_moved_txttab():
+    # the data pointer starts at TXTTAB-1 (aim65-basic.md 11), wherever TXTTAB is
+    prog = "POKE 768,0:POKE 115,1:POKE 116,3\nNEW\n10 DATA 7\n20 READ A:RESTORE:READ B:PRINT A;B\nRUN\n" \
+           "PRINT PEEK(115);PEEK(116);PEEK(770)"
+    assert answers(prog)[-2:] == [" 7  7 ", " 1  3  3 "]
+
+
 def test_def_fn_keeps_parameter_and_nests():
     prog = "10 DEF FNS(X)=X*X:DEF FNT(X)=FNS(X+1)-X\n20 X=7:PRINT FNT(2);X;FNS(FNS(2))\n30 PRINT FNQ(1)\nRUN"
     assert answers(prog) == [" 7  7  16 ", "?UF ERROR IN  30"]
