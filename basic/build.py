@@ -20,6 +20,7 @@ def basic_rom() -> Rom:
 
 
 if __name__ == "__main__":
-    rom = basic_rom()
-    used = len(rom.image.rstrip(b"\x00"))
-    print(f"BASIC ROM: {used} bytes used of {SIZE} ({SIZE - used} free)")
+    from basic.size import measure
+    basic_rom()
+    used = measure()[1]
+    print(f"BASIC ROM: {used} bytes of code and data in {SIZE} ({SIZE - used} free)")

@@ -15,7 +15,7 @@ from aim65.rombuild import OPHIS_SHIM
 SRC = Path(__file__).resolve().parent / "src"
 PARTS = {
     "A": ["header", "tokens", "coldstart", "chrget", "output", "lineinput", "crunch", "program", "list",
-          "statements", "flow", "fornext", "memory", "loadsave", "errors", "fixedfc"],
+          "statements", "flow", "fornext", "memory", "loadsave", "errors", "stubs"],
     "B": ["eval", "variables", "strings", "garbage", "print", "input", "let", "deffn", "functions",
           "strfuncs"],
     "C": ["floatcore", "floatmuldiv", "floatcompare", "floatconv", "fin", "fout", "floatconst"],
@@ -24,7 +24,9 @@ PARTS = {
 BUDGET = {"A": 2650, "B": 3200, "C": 1580, "D": 740}   # sum 8170 of the 8192
 
 
-def main() -> int:
+def measure() -> tuple[dict[str, int], int]:
+    """Bytes of code and data per source file (stubs: basic.oph's fixed entries) and in all,
+    without the padding before the fixed addresses. Raises RuntimeError if Ophis fails."""
     master = (SRC / "basic.oph").read_text()
     unpadded = "\n".join(line for line in master.splitlines() if not line.strip().startswith(".advance"))
     with tempfile.TemporaryDirectory() as tmp:
@@ -35,8 +37,7 @@ def main() -> int:
             proc = subprocess.run([sys.executable, "-c", OPHIS_SHIM, "-q", "-o", str(Path(tmp) / "b.bin"),
                                    "-m", str(mapf), main_file.name], cwd=SRC, capture_output=True, text=True)
             if proc.returncode != 0:
-                print(proc.stdout + proc.stderr)
-                return 1
+                raise RuntimeError(proc.stdout + proc.stderr)
             starts: dict[str, int] = {}
             end = 0
             for line in mapf.read_text().splitlines():
@@ -46,6 +47,8 @@ def main() -> int:
                 addr, name, where = int(p[0][1:], 16), p[1], p[2].split(":")[0]
                 if name.upper() == "_ROM_END":
                     end = addr
+                elif where == main_file.name and addr >= 0xB000:
+                    starts[f"stub {name}"] = addr       # basic.oph's JMP stubs at the fixed addresses
                 elif addr >= 0xB000 and not where.startswith("zeropage"):
                     stem = where.removesuffix(".oph")
                     starts[stem] = min(starts.get(stem, 0xFFFF), addr)
@@ -55,8 +58,17 @@ def main() -> int:
     sizes = {}
     for i, (stem, lo) in enumerate(order):
         hi = order[i + 1][1] if i + 1 < len(order) else end
-        sizes[stem] = hi - lo
-    total = end - 0xB000
+        key = "stubs" if stem.startswith("stub ") else stem
+        sizes[key] = sizes.get(key, 0) + hi - lo
+    return sizes, end - 0xB000
+
+
+def main() -> int:
+    try:
+        sizes, total = measure()
+    except RuntimeError as exc:
+        print(exc)
+        return 1
     for part, stems in PARTS.items():
         got = sum(sizes.get(s, 0) for s in stems)
         flag = "OVER" if got > BUDGET[part] else "ok"

@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 
 from basic.build import basic_rom
+from basic.size import measure as measure_rom
 from basic.trapharness import OUTPUT, TrapHarness
 
 GENUINE = {1: 1_247_811, 2: 8_572_446, 3: 16_113_666, 4: 17_994_513, 5: 19_423_513,
@@ -57,8 +58,8 @@ def main(argv=None) -> int:
     ap.add_argument("--bench", default=str(Path(__file__).resolve().parents[2] / "shared" / "bench"))
     args = ap.parse_args(argv)
     rom = basic_rom()
-    used = len(rom.image.rstrip(b"\x00"))
-    print(f"our BASIC ROM: {len(rom.image)} bytes, {used} used (up to the last non-zero byte)")
+    used = measure_rom()[1]
+    print(f"our BASIC ROM: {len(rom.image)} bytes, {used} of them code and data")
     print(f"{'bench':<6}{'ours':>14}{'genuine':>14}{'ratio':>8}")
     worst = 0.0
     for n in range(1, 9):

@@ -71,6 +71,16 @@ def test_cold_start_page_zero_setup():
     assert (m[0x7F], m[0x80]) == (0x00, 0x10)          # MEMSIZ = $1000 with 4K
 
 
+def test_rom_header_and_fixed_entries_are_the_genuine_ones():
+    rom = basic_rom()
+    img, lab = rom.image, rom.labels
+    assert img[:10] == bytes.fromhex("4CA3CE 4C7FB2 FEBE D1C0")     # aim65-basic.md 3
+    for addr, target in ((0xCEA3, "COLD"), (0xB27F, "WARM"), (0xBEFE, "AYINT"), (0xC0D1, "GIVAYF"),
+                         (0xBF87, "FCERR")):
+        off = addr - 0xB000
+        assert img[off:off + 3] == bytes([0x4C, lab[target] & 0xFF, lab[target] >> 8]), hex(addr)
+
+
 def test_usr_and_atn_default_to_the_genuine_fc_entry():
     out = session("PRINT PEEK(4);PEEK(5);PEEK(188);PEEK(189)\nPRINT ATN(1)\n"
                   "POKE 4,0:POKE 5,0:POKE 4,135:POKE 5,191:PRINT USR(1)\n")

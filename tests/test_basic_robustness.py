@@ -49,3 +49,29 @@ def test_random_junk_returns_to_the_prompt_and_leaves_basic_working(seed):
     assert h.waiting, f"seed {seed}: no key wait (hang or crash) at PC ${h.cpu.pc:04X}\n{out[-400:]}"
     want = "NEW\n\n10 PRINT 7*6\nLIST\n\n 10 PRINT 7*6\nRUN\n 42 \n\nPRINT 12345\n 12345 \n\n"
     assert out.endswith(want), f"seed {seed}:\n{out[-600:]}"
+
+
+REPLY_WORDS = ('1 -2 .5 1E5 1E39 1E 12345678901 A B X Y HELLO " "Q,R" "" '
+               ', , : ; + - . E $ ! ( ) ? 0').split(" ")
+PROGRAMS = [
+    '10 INPUT A,B$,C\n20 PRINT A;B$;C\n30 INPUT "N";X$:PRINT X$',
+    '10 DATA {d}\n20 READ A,B$,C:PRINT A;B$;C\n30 INPUT X:PRINT X',
+    '10 INPUT ! A$:PRINT LEN(A$);A$\n20 INPUT Z(1),Z$(2):PRINT Z(1);Z$(2)',
+]
+
+
+def reply(r: random.Random) -> str:
+    return r.choice(["", " "]).join(r.choice(REPLY_WORDS) for _ in range(r.randint(0, 8)))
+
+
+@pytest.mark.parametrize("seed", range(60))
+def test_random_replies_to_input_and_data_never_hang(seed):
+    r = random.Random(1000 + seed)
+    program = r.choice(PROGRAMS).format(d=reply(r).replace(":", ""))
+    replies = [reply(r) for _ in range(r.randint(1, 8))]
+    # empty lines end the run whatever INPUT still asks ('??' takes them as 0 / "")
+    keys = "\n\n" + program + "\nRUN\n" + "\n".join(replies) + "\n\n\n\n\n\n\nPRINT 12345\n"
+    h = TrapHarness(basic_rom().image, 4, keys)
+    out = h.run(20_000_000)
+    assert h.waiting, f"seed {seed}: no key wait at PC ${h.cpu.pc:04X}\n{out[-400:]}"
+    assert out.endswith("PRINT 12345\n 12345 \n\n"), f"seed {seed}:\n{out[-600:]}"

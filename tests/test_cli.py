@@ -234,7 +234,7 @@ def test_interactive_load_after_the_dialogue(tmp_path):
         session.send(b"\r")
         assert session.read_until(b"program loaded")
         session.send(b"RUN\r")
-        assert session.read_until(b"HELLO\r\n")
+        assert session.read_until(b"HELLO\r\n"), session.out.decode("latin-1")[-800:]
     finally:
         status = session.finish()
     assert status == 0
