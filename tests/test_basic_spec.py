@@ -714,6 +714,13 @@ def test_printer_flag_forced_for_one_statement():
            ("10 INPUT !\"Q\";A:PRINT A;PEEK(42001)", ""), ("RUN", "Q? "), ("5", D(nums(5, 0)))])
 
 
+def test_printer_flag_restored_when_an_error_leaves_print_or_input():
+    # aim65-basic.md 16: "Our BASIC should restore PRIFLG on every exit path"
+    check([("POKE 42001,0:PRINT !1/0", E("/0")), ("PRINT PEEK(42001);PEEK(16)", D(nums(0, 0))),
+           ("10 INPUT !A(11)", ""), ("RUN", "? "), ("5", E("BS", 10)), ("PRINT PEEK(42001)", D(nums(0))),
+           ("POKE 42001,128:PRINT 1/0", E("/0")), ("PRINT PEEK(42001)", D(nums(128)))])
+
+
 def test_width_poke_changes_layout():
     check([("POKE 18,30:PRINT \"123456789012345678901234567\";1", D("123456789012345678901234567 1 ")),
            ("POKE 19,30:PRINT 1,2,3,4", D("".join(f" {n} " + " " * 7 for n in range(1, 4)) + "\n 4 ")),
