@@ -23,11 +23,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from aim65.rombuild import _source_hash, assemble, cache_dir
+from basic.build import ORIGIN, SIZE
 from basic.size import PARTS
-from basic.trapharness import OUTPUT, TrapHarness
+from basic.trapharness import WindowHarness
 
 SRC = Path(__file__).resolve().parent / "src"
-ORIGIN, SIZE = 0xB000, 0x2000
 ZP_CODE = {"CHRGET": (0xBF, 0xC5), "CHRGOT": (0xC5, 0xD7)}
 # source file -> part, from the one table of parts (basic/size.py)
 PART = {stem + ".oph": part for part, stems in PARTS.items() for stem in stems}
@@ -123,15 +123,11 @@ def code_labels(entries, src: Path = SRC, fine: bool = False):
     return sorted((a, n, w) for a, (_, n, w) in chosen.items())
 
 
-class ProfilingHarness(TrapHarness):
-    """TrapHarness that attributes every instruction's cycles inside the measured window."""
+class ProfilingHarness(WindowHarness):
+    """The benchmark's window harness, attributing every instruction's cycles inside the window."""
 
     def __init__(self, rom: bytes, labels, keys: str, stop_char: str | None = "E") -> None:
-        super().__init__(rom, 4, keys)
-        self.stop_char = stop_char
-        self.start = None
-        self.end = None
-        self.traps[OUTPUT] = self._timed_output
+        super().__init__(rom, keys, stop_char)
         self.routines = [Routine("(RAM)", "-", 0), Routine("(monitor)", "-", 0)]
         owner = [0] * 0x10000
         for name, (lo, hi) in ZP_CODE.items():
@@ -145,18 +141,6 @@ class ProfilingHarness(TrapHarness):
             for a in range(addr, nxt):
                 owner[a] = idx
         self.owner = owner
-
-    def _read(self):
-        super()._read()
-        if not self.keys and self.start is None and not self.waiting:
-            self.start = self.cpu.processorCycles
-
-    def _timed_output(self):
-        self._output()
-        if (self.start is not None and self.stop_char is not None
-                and chr(self.cpu.a & 0x7F) == self.stop_char):
-            self.end = self.cpu.processorCycles
-            self.waiting = True
 
     def run(self, max_cycles: int = 400_000_000) -> str:
         cpu, traps, data, owner, routines = self.cpu, self.traps, self.mem.data, self.owner, self.routines

@@ -103,6 +103,32 @@ class TrapHarness:
         cpu.processorCycles += 6
 
 
+class WindowHarness(TrapHarness):
+    """The benchmark window: cycles from the last key read (the RETURN of RUN) to the
+    output of stop_char ('E' in the Rugg/Feldman programs), where the run stops; with
+    stop_char None the window runs to the end. Used by benchmarks/basic_cycles.py and,
+    so that both count the same cycles, by basic/profile.py."""
+
+    def __init__(self, rom: bytes, keys: str, stop_char: str | None = "E", ram_kib: int = 4) -> None:
+        super().__init__(rom, ram_kib, keys)
+        self.stop_char = stop_char
+        self.start: int | None = None
+        self.end: int | None = None
+        self.traps[OUTPUT] = self._timed_output
+
+    def _read(self):
+        super()._read()
+        if not self.keys and self.start is None and not self.waiting:
+            self.start = self.cpu.processorCycles
+
+    def _timed_output(self):
+        self._output()
+        if (self.start is not None and self.stop_char is not None
+                and chr(self.cpu.a & 0x7F) == self.stop_char):
+            self.end = self.cpu.processorCycles
+            self.waiting = True        # stop the run here
+
+
 def run_keys(rom: bytes, keys: str, ram_kib: int = 4, max_cycles: int = 60_000_000) -> str:
     return TrapHarness(rom, ram_kib, keys).run(max_cycles)
 

@@ -17,36 +17,15 @@ from pathlib import Path
 
 from basic.build import basic_rom
 from basic.size import measure as measure_rom
-from basic.trapharness import OUTPUT, TrapHarness
+from basic.trapharness import WindowHarness
 
 GENUINE = {1: 1_247_811, 2: 8_572_446, 3: 16_113_666, 4: 17_994_513, 5: 19_423_513,
            6: 29_035_189, 7: 45_553_189, 8: 106_372_248}
 
 
-class _Timed(TrapHarness):
-    """Counts cycles from the last key read (the RETURN of RUN) to the output of 'E'."""
-
-    def __init__(self, rom: bytes, keys: str) -> None:
-        super().__init__(rom, 4, keys)
-        self.start = None
-        self.end = None
-        self.traps[OUTPUT] = self._timed_output
-
-    def _read(self):
-        super()._read()
-        if not self.keys and self.start is None and not self.waiting:
-            self.start = self.cpu.processorCycles
-
-    def _timed_output(self):
-        self._output()
-        if self.start is not None and self.cpu.a & 0x7F == ord("E"):
-            self.end = self.cpu.processorCycles
-            self.waiting = True        # stop the run here
-
-
 def measure(rom: bytes, program: str, max_cycles: int = 400_000_000) -> int | None:
     keys = "\n\n" + program.strip() + "\nRUN\n"
-    h = _Timed(rom, keys)
+    h = WindowHarness(rom, keys)
     h.run(max_cycles)
     if h.start is None or h.end is None:
         return None

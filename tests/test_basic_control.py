@@ -64,9 +64,7 @@ def test_cold_start_page_zero_setup():
     assert (m[0x73], m[0x74]) == (0x12, 0x02) and m[0x211] == 0
     assert peek(h, 0xD7, 4) == [0x80, 0x4F, 0xC7, 0x52]
     for vec in (0x03, 0xBB):                           # USR and ATN: JMP $BF87, as the genuine ROM
-        assert peek(h, vec, 3) == [0x4C, 0x87, 0xBF]
-    assert basic_rom().image[0xBF87 - 0xB000:0xBF8A - 0xB000] == bytes(
-        [0x4C, basic_rom().labels["FCERR"] & 0xFF, basic_rom().labels["FCERR"] >> 8])
+        assert peek(h, vec, 3) == [0x4C, 0x87, 0xBF]   # ($BF87 -> FCERR: the header test below)
     assert m[0x00] == 0x4C and m[0x01] | m[0x02] << 8 == basic_rom().labels["CRDO"]
     assert (m[0x7F], m[0x80]) == (0x00, 0x10)          # MEMSIZ = $1000 with 4K
 

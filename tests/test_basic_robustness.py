@@ -26,8 +26,13 @@ WORDS = (
 ).split(" ")
 
 
+def words(r: random.Random, pool: list[str], least: int, most: int) -> str:
+    """least..most words of pool, with or without spaces between them."""
+    return r.choice(["", " "]).join(r.choice(pool) for _ in range(r.randint(least, most)))
+
+
 def junk_line(r: random.Random) -> str:
-    body = r.choice(["", " "]).join(r.choice(WORDS) for _ in range(r.randint(1, 12)))
+    body = words(r, WORDS, 1, 12)
     if r.random() < 0.4:
         return f"{r.choice([10, 20, 30, 63999, 64000, 65535])} {body}"
     return body
@@ -60,15 +65,11 @@ PROGRAMS = [
 ]
 
 
-def reply(r: random.Random) -> str:
-    return r.choice(["", " "]).join(r.choice(REPLY_WORDS) for _ in range(r.randint(0, 8)))
-
-
 @pytest.mark.parametrize("seed", range(60))
 def test_random_replies_to_input_and_data_never_hang(seed):
     r = random.Random(1000 + seed)
-    program = r.choice(PROGRAMS).format(d=reply(r).replace(":", ""))
-    replies = [reply(r) for _ in range(r.randint(1, 8))]
+    program = r.choice(PROGRAMS).format(d=words(r, REPLY_WORDS, 0, 8).replace(":", ""))
+    replies = [words(r, REPLY_WORDS, 0, 8) for _ in range(r.randint(1, 8))]
     # empty lines end the run whatever INPUT still asks ('??' takes them as 0 / "")
     keys = "\n\n" + program + "\nRUN\n" + "\n".join(replies) + "\n\n\n\n\n\n\nPRINT 12345\n"
     h = TrapHarness(basic_rom().image, 4, keys)

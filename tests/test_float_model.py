@@ -118,7 +118,11 @@ ERROR_EXAMPLES = [
 
 @pytest.mark.parametrize("name,expr,stored,printed,printed_a", EXAMPLES, ids=[e[0] for e in EXAMPLES])
 def test_worked_examples(name, expr, stored, printed, printed_a):
-    b = ModelBackend()
+    check_worked_example(ModelBackend(), expr, stored, printed, printed_a)
+
+
+def check_worked_example(b, expr, stored, printed, printed_a):
+    """One worked example on a backend (this model, or the ROM in test_float_rom.py)."""
     value = expr(b)
     if stored is not None:
         assert b.pack(value).hex(" ").upper() == stored

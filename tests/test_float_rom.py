@@ -11,7 +11,7 @@ import pytest
 
 from basic import floatmodel as fm
 from basic.floatharness import BasicError, FloatHarness, standalone_rom
-from test_float_model import ERROR_EXAMPLES, EXAMPLES
+from test_float_model import ERROR_EXAMPLES, EXAMPLES, check_worked_example
 
 ERRORS = {fm.FloatOverflow: "OVERR", fm.DivisionByZero: "DZERR", fm.IllegalQuantity: "FCERR"}
 
@@ -299,12 +299,7 @@ class RomBackend:
 
 @pytest.mark.parametrize("name,expr,stored,printed,printed_a", EXAMPLES, ids=[e[0] for e in EXAMPLES])
 def test_worked_examples(h, name, expr, stored, printed, printed_a):
-    b = RomBackend(h)
-    value = expr(b)
-    if stored is not None:
-        assert b.pack(value).hex(" ").upper() == stored
-    assert b.fout(value) == printed
-    assert b.fout(fm.unpack(b.pack(value))) == (printed_a or printed)
+    check_worked_example(RomBackend(h), expr, stored, printed, printed_a)
 
 
 @pytest.mark.parametrize("name,expr,error", ERROR_EXAMPLES, ids=[e[0] for e in ERROR_EXAMPLES])
