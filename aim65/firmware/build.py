@@ -7,6 +7,7 @@ from pathlib import Path
 from aim65.rombuild import Rom, assemble
 
 SRC = Path(__file__).resolve().parent
+NEW_SRC = SRC / "monitor"
 ORIGIN = 0xE000
 SIZE = 0x2000
 
@@ -15,6 +16,12 @@ SIZE = 0x2000
 def monitor_rom() -> Rom:
     """The assembled monitor ROM and its label map."""
     return assemble(SRC, "monitor.oph", ORIGIN, SIZE, "monitor")
+
+
+@lru_cache(maxsize=1)
+def new_monitor_rom() -> Rom:
+    """The monitor being rewritten to the genuine command set (aim65/firmware/monitor/)."""
+    return assemble(NEW_SRC, "monitor.oph", ORIGIN, SIZE, "newmonitor")
 
 
 if __name__ == "__main__":
