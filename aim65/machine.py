@@ -1,127 +1,74 @@
-"""The whole AIM-65: CPU, bus, chips, firmware, keyboard, display, printer and host port.
-
-Wiring (docs/machine.md): user VIA at $A000 (mirrored to $A3FF), RIOT RAM and
-I/O at $A400-$A49F with the keyboard on its ports, the host port at $A7F0, the
-system VIA at $A800 (PB3 and PB6 pulled high: keyboard selected, TTY idle), the
-display PIA at $AC00 (mirrored to $AFFF), BASIC at $B000 and the monitor at
-$E000, both write-protected. Every chip's interrupt output goes to one IRQ line.
+"""An AIM-65, built from a `MachineConfig`: it owns the CPU, the bus, the chips and
+the peripherals the board wired, and runs them.
 
 The run loop is py65's `MPU.step` inlined with locals: it executes instructions
 until the scheduler's deadline (next event, cycle limit or a stop request), runs
 the due events, and repeats. While the IRQ line is asserted, or breakpoints are
 set, it goes one instruction at a time through `_step_one`, which `step()` uses
 too, so single-stepping reaches the same state at the same cycle as `run()`.
+
+Opcode fetches go through the bus's `fetchers` page table (None = the fast
+path). The machine puts a function there for a page where something must happen
+at a fetch:
+- fetch hooks (`add_fetch_hook`): a callable run before the instruction at an
+  address executes, e.g. the front ends watching the monitor's documented entry
+  points. It returns True to keep the instruction from executing (the run stops
+  there, or the hook moved PC);
+- the RUN/STEP switch on STEP: the hardware pulls /NMI after every instruction
+  fetched below $A000 (monitor reference B7), so the trace handler runs after
+  each; a BRK fetched there is taken through the NMI vector;
+- code running from a device's registers: that instruction runs on py65's generic
+  paths, so its operand bytes come through the device too;
+- open bus, when `stop_on_open_bus` is set: the run stops with "no memory at XXXX"
+  (the scripted front end's end condition).
 """
 from __future__ import annotations
 
 from py65.devices.mpu6502 import MPU
 
-from aim65.bus import Bus
-from aim65.cpu import CPU
-from aim65.display import Display
-from aim65.hostport import BASE as HOSTPORT_BASE
-from aim65.hostport import HostPort
-from aim65.irq import IrqLine
-from aim65.keyboard import Keyboard
-from aim65.printer import Printer
-from aim65.scheduler import NEVER, Scheduler
-from aim65.tape import TapeDeck
-from aim65.pia6520 import PIA6520
-from aim65.riot6532 import RIOT6532
-from aim65.via6522 import VIA6522
+from aim65 import board
+from aim65.config import MachineConfig
+from aim65.core.bus import Bus
+from aim65.core.cpu import CPU
+from aim65.core.irq import IrqLine
+from aim65.core.scheduler import NEVER, Scheduler
+from aim65.display_stream import DisplayStream
+from aim65.keynotation import parse_monitor_keys, parse_raw_keys
+from aim65.typist import ScriptTypist
 
-BASIC_ORIGIN, BASIC_SIZE = 0xB000, 0x2000
-MONITOR_ORIGIN, MONITOR_SIZE = 0xE000, 0x2000
-BASIC_COLD = 0xB000
-RESET_VECTOR = 0xFFFC
-RIOT_END = 0xA4A0
-SYSVIA_PULLUPS = 0x48                    # PB3 = keyboard, PB6 = TTY idle
+RESET_VECTOR, NMI_VECTOR = 0xFFFC, 0xFFFA
+STEP_LIMIT = 0xA000                      # the STEP circuit acts on fetches below $A000
+OPCODE_BRK = 0x00
 FLAG_I, FLAG_D = 0x04, 0x08
-
-
-def _own_basic():
-    from basic.build import basic_rom
-    return basic_rom()
-
-
-def _own_monitor():
-    from aim65.firmware.build import monitor_rom
-    return monitor_rom()
-
-
-def _image_and_labels(rom) -> tuple[bytes, dict[str, int]]:
-    if isinstance(rom, (bytes, bytearray)):
-        return bytes(rom), {}
-    return bytes(rom.image), dict(rom.labels)
+BASIC_COLD = 0xB000
 
 
 class Machine:
-    """An AIM-65. `basic_rom`/`monitor_rom`: an aim65.rombuild.Rom or raw bytes; None = ours."""
+    """An AIM-65. `Machine()` is the default build: 4 KiB of RAM, our monitor, empty BASIC sockets."""
 
-    def __init__(self, ram_kib: int = 4, basic_rom=None, monitor_rom=None, printer_path=None,
-                 tape_dir=".", hold_cycles: int | None = None) -> None:
+    def __init__(self, config: MachineConfig | None = None) -> None:
+        config = config or MachineConfig()
+        config.validate()
+        self.config = config
+        self.ram_kib = config.ram_kib
         self.scheduler = Scheduler()
         self.irq = IrqLine(self.scheduler)
-        self.bus = Bus(ram_kib)
-        self.ram_kib = ram_kib
+        self.bus = Bus()
         self.cpu = CPU(self.bus)
         self.scheduler.cpu = self.cpu
         self.breakpoints: set[int] = set()
         self.stop_reason: str | None = None
-
-        self.user_via = VIA6522(self.scheduler, self.irq, name="user VIA")
-        self.system_via = VIA6522(self.scheduler, self.irq, name="system VIA")
-        self.riot = RIOT6532(self.scheduler, self.irq, name="RIOT")
-        self.pia = PIA6520(self.scheduler, self.irq, name="PIA")
-        self.keyboard = Keyboard(self.scheduler) if hold_cycles is None \
-            else Keyboard(self.scheduler, hold_cycles)
-        self.display = Display()
-        self.printer = Printer(printer_path)
-        self.hostport = HostPort(self.printer, TapeDeck(tape_dir), self.keyboard)
-        self._wire()
-
         self.labels: dict[str, int] = {}
-        basic = _own_basic() if basic_rom is None else basic_rom
-        monitor = _own_monitor() if monitor_rom is None else monitor_rom
-        for origin, size, rom, what in ((BASIC_ORIGIN, BASIC_SIZE, basic, "BASIC"),
-                                        (MONITOR_ORIGIN, MONITOR_SIZE, monitor, "monitor")):
-            image, labels = _image_and_labels(rom)
-            if len(image) != size:
-                raise ValueError(f"{what} ROM must be {size} bytes, not {len(image)}")
-            self.bus.map_rom(origin, image)
-            self.labels.update(labels)
-        self.basic_labels = _image_and_labels(basic)[1]
-        self.monitor_labels = _image_and_labels(monitor)[1]
+        self.peripherals: dict[str, object] = {}
+        self._hooks: dict[int, list] = {}
+        self._step_switch = config.step
+        self.stop_on_open_bus = False
+        self._nmi_after: int | None = None
+        board.build(self, config)
+        self.stream = DisplayStream(self)
+        self.typist = ScriptTypist(self, [])
+        self._rebuild_fetchers()
         self.reset()
-
-    # -- construction -----------------------------------------------------
-
-    def _wire(self) -> None:
-        bus = self.bus
-        bus.map_device(0xA0, 0xA4, self.user_via.read, self.user_via.write, self.user_via)
-        riot, host = self.riot, self.hostport
-
-        def riot_page_read(addr):
-            return riot.read(addr) if addr < RIOT_END else addr >> 8
-
-        def riot_page_write(addr, value):
-            if addr < RIOT_END:
-                riot.write(addr, value)
-
-        def host_page_read(addr):
-            return host.read(addr) if addr >= HOSTPORT_BASE else addr >> 8
-
-        def host_page_write(addr, value):
-            if addr >= HOSTPORT_BASE:
-                host.write(addr, value)
-
-        bus.map_device(0xA4, 0xA5, riot_page_read, riot_page_write, riot)
-        bus.map_device(0xA7, 0xA8, host_page_read, host_page_write, host)
-        bus.map_device(0xA8, 0xAC, self.system_via.read, self.system_via.write, self.system_via)
-        bus.map_device(0xAC, 0xB0, self.pia.read, self.pia.write, self.pia)
-        self.system_via.set_input("B", SYSVIA_PULLUPS, SYSVIA_PULLUPS)
-        self.keyboard.attach(self.riot)
-        self.display.attach(self.pia)
 
     # -- state ------------------------------------------------------------
 
@@ -131,11 +78,27 @@ class Machine:
 
     @property
     def transcript(self) -> str:
-        """The terminal stream so far, in the conformance format."""
-        return self.hostport.transcript
+        """The display stream so far (`aim65/display_stream.py`), in the conformance format."""
+        return self.stream.text
 
     def clear_transcript(self) -> None:
-        self.hostport.clear_transcript()
+        self.stream.clear()
+
+    # -- the person at the keyboard ----------------------------------------
+
+    def type(self, text: str) -> None:
+        """Type text as raw keys (newline = RETURN), exactly, at the firmware's key waits."""
+        self.typist.add(parse_raw_keys(text))
+
+    def type_keys(self, notation: str) -> None:
+        """Type keys written in the monitor transcripts' notation (`{ESC}`, `{POLL 3}` ...)."""
+        self.typist.add(parse_monitor_keys(notation))
+
+    def use_typist(self, typist) -> None:
+        """Replace the typist (e.g. by a HumanTypist for a person at a terminal)."""
+        if typist is not self.typist:
+            self.typist.detach()
+            self.typist = typist
 
     def peek(self, addr: int) -> int:
         return self.bus.peek(addr)
@@ -147,7 +110,7 @@ class Machine:
         """The RESET line: chips to their reset state, the CPU through the reset vector."""
         for chip in (self.user_via, self.system_via, self.riot, self.pia):
             chip.reset()
-        self.system_via.set_input("B", SYSVIA_PULLUPS, SYSVIA_PULLUPS)
+        board.set_switches(self, kb=not self.config.tty)
         cpu = self.cpu
         cpu.sp = 0xFF
         cpu.a = cpu.x = cpu.y = 0
@@ -160,14 +123,123 @@ class Machine:
         self.cpu.p &= ~FLAG_D
         self.cpu.pc = addr & 0xFFFF
 
+    # -- fetch hooks and the STEP switch ----------------------------------
+
+    def add_fetch_hook(self, addr: int, hook) -> None:
+        """Call hook(pc) before the instruction at addr executes; a true result keeps
+        it from executing (the hook stopped the run or moved PC)."""
+        self._hooks.setdefault(addr & 0xFFFF, []).append(hook)
+        self._rebuild_fetchers()
+
+    def remove_fetch_hook(self, addr: int, hook) -> None:
+        hooks = self._hooks.get(addr & 0xFFFF, [])
+        if hook in hooks:
+            hooks.remove(hook)
+        if not hooks:
+            self._hooks.pop(addr & 0xFFFF, None)
+        self._rebuild_fetchers()
+
+    @property
+    def step_switch(self) -> bool:
+        """The RUN/STEP switch: True = STEP."""
+        return self._step_switch
+
+    @step_switch.setter
+    def step_switch(self, on: bool) -> None:
+        self._step_switch = bool(on)
+        self._rebuild_fetchers()
+
+    def set_stop_on_open_bus(self, on: bool) -> None:
+        self.stop_on_open_bus = on
+        self._rebuild_fetchers()
+
+    def _rebuild_fetchers(self) -> None:
+        bus = self.bus
+        for page in range(256):
+            base = self._base_fetcher(page)
+            if self._step_switch and page < STEP_LIMIT >> 8:
+                base = self._stepping(base)
+            hooks = {a: h for a, h in self._hooks.items() if a >> 8 == page}
+            if hooks:
+                base = self._hooked(hooks, base)
+            bus.fetchers[page] = base
+
+    def _base_fetcher(self, page: int):
+        """None for RAM/ROM pages, else a fetcher for registers and open bus."""
+        bus = self.bus
+        if bus.page_is_plain(page):
+            return None
+        ram = bus.ram
+
+        def fetch(pc):
+            region = bus.region_at(pc)
+            if region is None or region.kind == "open":
+                if self.stop_on_open_bus:
+                    self.scheduler.request_stop(f"no memory at {pc:04X}")
+                    return -1
+                return ram[pc]
+            if region.kind == "io":
+                self._exact_instruction(pc)
+                return -1
+            return ram[pc]
+        return fetch
+
+    def _hooked(self, hooks: dict, base):
+        ram = self.bus.ram
+
+        def fetch(pc):
+            for hook in hooks.get(pc, ()):
+                if hook(pc):
+                    return -1
+            return ram[pc] if base is None else base(pc)
+        return fetch
+
+    def _stepping(self, base):
+        ram = self.bus.ram
+
+        def fetch(pc):
+            op = ram[pc] if base is None else base(pc)
+            if op >= 0:
+                self._nmi_after = op
+                self.scheduler.schedule(self.cpu.processorCycles, self._step_nmi)
+            return op
+        return fetch
+
+    def _step_nmi(self, cycle: int) -> None:
+        """The STEP circuit's NMI after an instruction fetched below $A000."""
+        op, self._nmi_after = self._nmi_after, None
+        if op is None:
+            return
+        cpu = self.cpu
+        if op == OPCODE_BRK:
+            # the NMOS 6502 takes the NMI vector for a BRK hit by NMI: the BRK's push stays
+            cpu.pc = self.bus.peek(NMI_VECTOR) | self.bus.peek(NMI_VECTOR + 1) << 8
+        else:
+            cpu.nmi()
+
+    def _exact_instruction(self, pc: int) -> None:
+        """Run one instruction fetched from a device's registers on py65's generic paths."""
+        cpu = self.cpu
+        cpu.set_plain_access(True)
+        try:
+            op = self.bus[pc]
+            cpu.pc = (pc + 1) & 0xFFFF
+            cpu.excycles = 0
+            cpu.addcycles = cpu.extracycles[op]
+            MPU.instruct[op](cpu)
+            cpu.pc &= 0xFFFF
+            cpu.processorCycles += cpu.cycletime[op] + cpu.excycles
+        finally:
+            cpu.set_plain_access(self.bus.low_pages_hooked())
+
     # -- running ----------------------------------------------------------
 
     def run(self, max_cycles: int | None = None) -> str:
         """Run until something stops the machine; max_cycles counts from now.
 
-        Returns the reason: "keywait" (the keyboard's queue is empty at an idle
-        poll), "limit" (max_cycles reached), "breakpoint" (PC in self.breakpoints),
-        or whatever a device passed to scheduler.request_stop.
+        Returns the reason: "keywait" (a front end's typist found no key to type),
+        "limit" (max_cycles reached), "breakpoint" (PC in self.breakpoints),
+        or whatever a device or hook passed to scheduler.request_stop.
         """
         sched, cpu = self.scheduler, self.cpu
         cpu.set_plain_access(self.bus.low_pages_hooked())
@@ -176,7 +248,7 @@ class Machine:
         sched.refresh()
         irq_sources = self.irq._sources      # the line's live set: non-empty while asserted
         breakpoints = self.breakpoints
-        readers, ram = self.bus.readers, self.bus.ram
+        fetchers, ram = self.bus.fetchers, self.bus.ram
         instruct, cycletime, extracycles = cpu.instruct, cpu.cycletime, cpu.extracycles
         step_one = self._step_one
         while True:
@@ -194,8 +266,14 @@ class Machine:
             cycles = cpu.processorCycles
             while cycles < sched.deadline:
                 pc = cpu.pc
-                rd = readers[pc >> 8]
-                op = ram[pc] if rd is None else rd(pc)
+                fetch = fetchers[pc >> 8]
+                if fetch is None:
+                    op = ram[pc]
+                else:
+                    op = fetch(pc)
+                    if op < 0:
+                        cycles = cpu.processorCycles
+                        continue
                 cpu.pc = (pc + 1) & 0xFFFF
                 cpu.excycles = 0
                 cpu.addcycles = extracycles[op]
@@ -227,8 +305,15 @@ class Machine:
         if self.irq._sources and not cpu.p & FLAG_I:
             cpu.irq()
         pc = cpu.pc
-        rd = self.bus.readers[pc >> 8]
-        op = self.bus.ram[pc] if rd is None else rd(pc)
+        fetch = self.bus.fetchers[pc >> 8]
+        if fetch is None:
+            op = self.bus.ram[pc]
+        else:
+            op = fetch(pc)
+            if op < 0:
+                if cpu.processorCycles >= sched.deadline:
+                    sched.run_due()
+                return
         cpu.pc = (pc + 1) & 0xFFFF
         cpu.excycles = 0
         cpu.addcycles = cpu.extracycles[op]
@@ -252,3 +337,7 @@ class Machine:
     def close(self) -> None:
         self.hostport.tape.close()
         self.printer.close()
+        for device in self.peripherals.values():
+            close = getattr(device, "close", None)
+            if close is not None:
+                close()

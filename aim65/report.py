@@ -1,10 +1,10 @@
-"""The `--report FILE.json`: the machine's end state, plus the robot's report keys at top level."""
+"""The `--report FILE.json`: the machine's end state, plus each peripheral's report keys at top level."""
 from __future__ import annotations
 
 import json
 
 
-def machine_report(machine, robot=None) -> dict:
+def machine_report(machine) -> dict:
     cpu = machine.cpu
     report = {
         "cycles": machine.cycles,
@@ -14,14 +14,14 @@ def machine_report(machine, robot=None) -> dict:
         "display": machine.display.text,
         "printer": list(machine.printer.lines),
     }
-    if robot is not None:
-        report.update(robot.report())
+    for device in machine.peripherals.values():
+        report.update(device.report())
     return report
 
 
-def write_report(path, machine, robot=None) -> None:
+def write_report(path, machine) -> None:
     with open(path, "w", encoding="utf-8") as f:
-        json.dump(machine_report(machine, robot), f, indent=2, default=_plain)
+        json.dump(machine_report(machine), f, indent=2, default=_plain)
         f.write("\n")
 
 

@@ -7,7 +7,7 @@ from __future__ import annotations
 from functools import lru_cache
 from pathlib import Path
 
-from aim65.rombuild import Rom, assemble
+from aim65.firmware.assemble import Rom, assemble
 
 SRC = Path(__file__).resolve().parent / "src"
 ORIGIN = 0xB000
@@ -17,6 +17,13 @@ SIZE = 0x2000   # the genuine ROM's 8 KiB, $B000-$CFFF
 @lru_cache(maxsize=1)
 def basic_rom() -> Rom:
     return assemble(SRC, "basic.oph", ORIGIN, SIZE, "basic")
+
+
+def with_our_basic(config=None):
+    """A MachineConfig (default: the default one) with our BASIC in sockets Z26+Z25."""
+    from aim65.config import MachineConfig
+    rom = basic_rom()
+    return (config or MachineConfig()).with_rom("Z26+Z25", rom.image, "our BASIC", rom.labels)
 
 
 if __name__ == "__main__":

@@ -30,7 +30,7 @@ def run_case(name: str, machine: bool) -> tuple[str, str]:
     keys = (d / f"{name}.keys").read_bytes().decode("latin-1")
     want = (d / f"{name}.out").read_bytes().decode("latin-1")
     if machine:
-        proc = subprocess.run([sys.executable, "-m", "aim65", "basic", "--keys", str(d / f"{name}.keys")],
+        proc = subprocess.run([sys.executable, "-m", "cli", "basic", "--keys", str(d / f"{name}.keys")],
                               capture_output=True)
         got = proc.stdout.decode("latin-1")
     else:

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from py65.devices.mpu6502 import MPU
 
-from aim65.rombuild import Rom, assemble
+from aim65.firmware.assemble import Rom, assemble
 from basic import floatmodel as fm
 
 SRC = Path(__file__).resolve().parent / "src"

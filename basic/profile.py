@@ -22,7 +22,7 @@ from bisect import bisect_right
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from aim65.rombuild import _source_hash, assemble, cache_dir
+from aim65.firmware.assemble import _source_hash, assemble, cache_dir
 from basic.build import ORIGIN, SIZE
 from basic.size import PARTS
 from basic.trapharness import WindowHarness

@@ -10,7 +10,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from aim65.rombuild import OPHIS_SHIM
+from aim65.firmware.assemble import OPHIS_SHIM
 
 SRC = Path(__file__).resolve().parent / "src"
 PARTS = {

@@ -14,8 +14,8 @@ import time
 
 import numpy as np
 
-from aim65.fidelity import FAST_PPS, compare, special_poses, vertical_pose_for, workspace_poses
-from aim65.thesis import LEG_NAMES, ThesisRun
+from thesis.fidelity import FAST_PPS, compare, special_poses, vertical_pose_for, workspace_poses
+from thesis.session import LEG_NAMES, ThesisRun
 from peripherals import kinematics
 
 DEMOS = [

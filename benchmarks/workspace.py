@@ -10,7 +10,7 @@ import time
 
 import numpy as np
 
-from peripherals import workspace as ws
+from thesis import workspace as ws
 
 
 def main() -> int:

@@ -23,8 +23,8 @@ Motor speed: DEFAULT_PPS screw turns (= encoder pulses) per second, --pps.
 """
 from __future__ import annotations
 
-import argparse
 import math
+from dataclasses import dataclass
 
 from peripherals import ls138
 from peripherals.andgate import and_all
@@ -208,85 +208,21 @@ class Robot:
             self.trace.flush()
 
 
-# -- command line --------------------------------------------------------------------------------
+# -- attaching to a machine ---------------------------------------------------------------------
 
-def _six(text: str, convert, what: str) -> list | None:
-    if text == "auto":
-        return None
-    parts = [p for p in text.split(",") if p.strip()]
-    try:
-        values = [convert(p) for p in parts]
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{what}: not a number in {text!r}") from None
-    if len(values) == 1:
-        values *= LEGS
-    if len(values) != LEGS:
-        raise argparse.ArgumentTypeError(f"{what}: give 1 or {LEGS} values, got {len(values)}")
-    return values
+@dataclass(frozen=True)
+class RobotOptions:
+    """How to build the robot on a machine's user VIA (a peripheral factory for MachineConfig)."""
 
+    pps: float = DEFAULT_PPS
+    lengths_in: tuple | None = None
+    counters: tuple | None = None
+    registers: tuple | None = None
+    trace_path: str | None = None
+    name: str = "robot"
 
-def _lengths(text: str):
-    if text.lower().startswith("pose="):
-        # The legs of a pose (Table III-1 geometry), e.g. pose=0,0,20,0,0,0.
-        from peripherals.kinematics import leg_lengths
-        try:
-            pose = [float(p) for p in text[5:].split(",")]
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"--legs-init: bad pose {text[5:]!r}") from None
-        if len(pose) != 6:
-            raise argparse.ArgumentTypeError("--legs-init: pose=X0,Y0,Z0,A,B,G needs 6 numbers")
-        text = ",".join(repr(float(x)) for x in leg_lengths(pose))
-    values = _six(text, float, "--legs-init")
-    if values is None:
-        raise argparse.ArgumentTypeError("--legs-init: give 1 or 6 lengths in inches")
-    for v in values:
-        if not MIN_LENGTH_IN <= v <= MAX_LENGTH_IN:
-            raise argparse.ArgumentTypeError(f"--legs-init: {v} outside {MIN_LENGTH_IN}..{MAX_LENGTH_IN} in")
-    return values
-
-
-def _counts(text: str):
-    values = _six(text, int, "count")
-    if values is not None and any(not 0 <= v <= 0xFFFF for v in values):
-        raise argparse.ArgumentTypeError("counter/register values must be 0..65535")
-    return values
-
-
-def _pps(text: str) -> float:
-    try:
-        value = float(text)
-        cycles_per_turn(value)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--pps: need a positive number, got {text!r}") from None
-    if value > CLOCK_HZ:
-        raise argparse.ArgumentTypeError(f"--pps: at most {CLOCK_HZ} (one screw turn per cycle)")
-    return value
-
-
-def add_arguments(parser) -> None:
-    group = parser.add_argument_group("robot (six controller boards on the user VIA)")
-    group.add_argument("--no-robot", action="store_true", help="leave the user VIA's pins unconnected")
-    group.add_argument("--pps", type=_pps, default=DEFAULT_PPS, metavar="TURNS",
-                       help=f"motor speed, screw turns (encoder pulses) per second (default {DEFAULT_PPS:g})")
-    group.add_argument("--legs-init", type=_lengths, default=[DEFAULT_LENGTH_IN] * LEGS,
-                       metavar="L[,L...]|pose=X0,..,G",
-                       help=f"power-up leg lengths in inches, 1 or 6 values, or the legs of a pose "
-                            f"(default {DEFAULT_LENGTH_IN})")
-    group.add_argument("--counters-init", type=_counts, default=None, metavar="auto|N[,N...]",
-                       help="power-up counters (default auto: 32 x L - 496 of each leg)")
-    group.add_argument("--registers-init", type=_counts, default=None, metavar="auto|N[,N...]",
-                       help="power-up registers (default auto: equal to the counters, nothing moves)")
-    group.add_argument("--trace-io", metavar="FILE", default=None,
-                       help="log every user-VIA write, register load and leg start/stop with cycle times")
-
-
-def from_args(args, machine) -> Robot | None:
-    if getattr(args, "no_robot", False):
-        return None
-    trace_path = getattr(args, "trace_io", None)
-    # line-buffered, so the log survives a crash of the run
-    trace = open(trace_path, "w", encoding="utf-8", buffering=1) if trace_path else None
-    return Robot(machine.user_via, machine.scheduler, pps=getattr(args, "pps", DEFAULT_PPS),
-                 lengths_in=getattr(args, "legs_init", None),
-                 counters=getattr(args, "counters_init", None),
-                 registers=getattr(args, "registers_init", None), trace=trace)
+    def __call__(self, machine) -> Robot:
+        # line-buffered, so the log survives a crash of the run
+        trace = open(self.trace_path, "w", encoding="utf-8", buffering=1) if self.trace_path else None
+        return Robot(machine.user_via, machine.scheduler, pps=self.pps, lengths_in=self.lengths_in,
+                     counters=self.counters, registers=self.registers, trace=trace)

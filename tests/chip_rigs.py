@@ -1,7 +1,7 @@
 """Test rig for one chip model (VIA, RIOT, PIA): a scheduler whose CPU is just a cycle
 counter, the IRQ line, and the chip on them."""
-from aim65.irq import IrqLine
-from aim65.scheduler import Scheduler
+from aim65.core.irq import IrqLine
+from aim65.core.scheduler import Scheduler
 
 
 class FakeCpu:

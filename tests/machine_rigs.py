@@ -10,7 +10,7 @@ import hashlib
 import tempfile
 from pathlib import Path
 
-from aim65.rombuild import assemble
+from aim65.firmware.assemble import assemble
 
 CONSTANTS = """
 .alias TERMOUT $A7F0

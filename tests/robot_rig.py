@@ -6,8 +6,8 @@ import io
 
 from chip_rigs import FakeCpu
 
-from aim65.scheduler import Scheduler
-from aim65.via6522 import VIA6522
+from aim65.core.scheduler import Scheduler
+from aim65.devices.via6522 import VIA6522
 from peripherals.robot import Robot
 
 ORB, ORA, DDRB, DDRA = 0xA000, 0xA001, 0xA002, 0xA003

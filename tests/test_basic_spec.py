@@ -25,7 +25,7 @@ from aim65.frontend.scripted import run_case
 
 if os.environ.get("AIM65_QA_BASIC_SRC"):
     import basic.build as _build
-    from aim65.rombuild import assemble
+    from aim65.firmware.assemble import assemble
 
     _rom = assemble(Path(os.environ["AIM65_QA_BASIC_SRC"]), "basic.oph", _build.ORIGIN, _build.SIZE, "basic")
     _build.basic_rom = lambda: _rom

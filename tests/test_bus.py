@@ -1,7 +1,7 @@
 """The bus: RAM, open bus, ROM protection, I/O page dispatch, the $10000 wrap, peek/poke."""
 import pytest
 
-from aim65.bus import Bus
+from aim65.core.bus import Bus
 
 
 class CountingDevice:

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from aim65 import loader
-from aim65.cli import main
+from cli.main import main
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -104,7 +104,7 @@ def test_missing_tape_folder_is_exit_2(capsysbinary, tmp_path, empty_rom, keys):
 
 
 def test_python_dash_m_and_stdin_keys(empty_rom):
-    proc = subprocess.run([sys.executable, "-m", "aim65", "monitor", "--no-robot", "--basic-rom", empty_rom,
+    proc = subprocess.run([sys.executable, "-m", "cli", "monitor", "--no-robot", "--basic-rom", empty_rom,
                            "--keys", "-"], input=b"", capture_output=True, timeout=60, cwd=REPO)
     assert proc.returncode == 0, proc.stderr
     assert b"ROCKWELL AIM 65" in proc.stdout
@@ -148,7 +148,7 @@ class PtySession:
         self.pid, self.fd = pty.fork()
         if self.pid == 0:                               # the child: the interactive aim65
             os.chdir(REPO)
-            os.execv(sys.executable, [sys.executable, "-m", "aim65", *argv])
+            os.execv(sys.executable, [sys.executable, "-m", "cli", *argv])
         self.out = b""
 
     def read_until(self, marker, timeout=60.0):

@@ -1,7 +1,7 @@
 """Every conformance transcript (recorded on the genuine machine) through our whole machine.
 
 The cases run in this process, a fresh Machine each, and a few also through the
-real command line (`python -m aim65 basic --keys FILE`), compared byte for byte.
+real command line (`python -m cli basic --keys FILE`), compared byte for byte.
 The folder is ../shared/conformance beside the repository, or $AIM65_CONFORMANCE.
 """
 import os
@@ -44,7 +44,7 @@ def test_case(name):
 
 @pytest.mark.parametrize("name", THROUGH_CLI)
 def test_case_through_the_command_line(name):
-    proc = subprocess.run([sys.executable, "-m", "aim65", "basic", "--max-cycles",
+    proc = subprocess.run([sys.executable, "-m", "cli", "basic", "--max-cycles",
                            str(MAX_CYCLES), "--keys", str(FOLDER / f"{name}.keys")],
                           capture_output=True, timeout=300, cwd=REPO)
     assert proc.stdout.decode("latin-1") == expected(name)

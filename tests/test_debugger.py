@@ -13,11 +13,11 @@ from aim65.debugger.conditions import Expression, ExpressionError, parse_number
 from aim65.debugger.console import Console
 from aim65.frontend import scripted
 from aim65.machine import Machine
-from peripherals.listing_model import run_listing
+from thesis.listing_model import run_listing
 from peripherals.robot import Robot
 
 REPO = Path(__file__).resolve().parents[1]
-APPENDIX_A = REPO / "basic" / "programs" / "appendix_a.bas"
+APPENDIX_A = REPO / "thesis" / "programs" / "appendix_a.bas"
 
 
 def basic_machine(program: str | None = None, robot: bool = False):
@@ -27,7 +27,7 @@ def basic_machine(program: str | None = None, robot: bool = False):
     m.keyboard.type("\n\n")
     assert m.run(20_000_000) == "keywait"
     if program is not None:
-        from aim65.loader import load_program
+        from basic.loader import load_program
         load_program(m, program)
     return m, bot
 
@@ -35,7 +35,7 @@ def basic_machine(program: str | None = None, robot: bool = False):
 def run_debug(tmp_path, commands: str, keys: str | None = None, *extra) -> str:
     cmd_file = tmp_path / "commands.txt"
     cmd_file.write_text(commands)
-    argv = [sys.executable, "-m", "aim65", "debug", "--commands", str(cmd_file), *extra]
+    argv = [sys.executable, "-m", "cli", "debug", "--commands", str(cmd_file), *extra]
     if keys is not None:
         keys_file = tmp_path / "keys.txt"
         keys_file.write_text(keys)
@@ -269,7 +269,7 @@ quit
 
 
 def test_bad_command_line_gives_one_line(tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "aim65", "debug", "--commands", str(tmp_path / "nope")],
+    proc = subprocess.run([sys.executable, "-m", "cli", "debug", "--commands", str(tmp_path / "nope")],
                           capture_output=True, text=True)
     assert proc.returncode == 2
     assert len(proc.stderr.strip().splitlines()) == 1 and "Traceback" not in proc.stderr

@@ -1,11 +1,11 @@
 """Display decoding of the PIA writes, the printer's 20-column paper, the host port and tapes."""
 from machine_rigs import EMPTY_BASIC, assemble_monitor
 
-from aim65.display import Display
-from aim65.hostport import HostPort
+from aim65.devices.display import Display
+from aim65.devices.hostport import HostPort
 from aim65.machine import Machine
-from aim65.printer import Printer
-from aim65.tape import TapeDeck
+from aim65.devices.printer import Printer
+from aim65.devices.tape import TapeDeck
 
 
 def write_position(display, x, data):

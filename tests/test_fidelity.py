@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import pytest
 
-from aim65.fidelity import FAST_PPS, compare, special_poses, workspace_poses
-from aim65.thesis import ThesisRun
+from thesis.fidelity import FAST_PPS, compare, special_poses, workspace_poses
+from thesis.session import ThesisRun
 from peripherals import kinematics, listing_model
 
 RANDOM_POSES = 150
@@ -41,7 +41,7 @@ def test_emulated_registers_equal_the_listing_model(listing):
 def test_the_special_cases_do_what_the_defects_predict():
     session = started("printed")
     # N(0) = 256 falls into the 0-255 branch and line 520 fails
-    from aim65.fidelity import vertical_pose_for
+    from thesis.fidelity import vertical_pose_for
     out = session.pose(vertical_pose_for("printed", 0, 256))
     assert out.message == listing_model.MESSAGE_FC
     assert not session.running

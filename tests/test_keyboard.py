@@ -3,9 +3,9 @@ import pytest
 from chip_rigs import FakeCpu
 from machine_rigs import EMPTY_BASIC, KEY_ECHO, assemble_monitor
 
-from aim65.keyboard import CTRL, F1, HOLD_CYCLES, LSHIFT, MATRIX, RETURN, Keyboard, chord_for
+from aim65.devices.keyboard import CTRL, F1, HOLD_CYCLES, LSHIFT, MATRIX, RETURN, Keyboard, chord_for
 from aim65.machine import Machine
-from aim65.scheduler import Scheduler
+from aim65.core.scheduler import Scheduler
 
 
 class FakeRiot:
@@ -114,7 +114,7 @@ KEYCHAR_ECHO = KEY_ECHO.replace("    lda #$2a\n", "    lda $a7f5\n    bne +\n   
 
 
 def test_characters_without_keys_come_through_keychar():
-    from aim65.keyboard import SPACE, extended_code
+    from aim65.devices.keyboard import SPACE, extended_code
     assert chord_for("|") == (SPACE, False, False) and extended_code("|") == ord("|")
     assert chord_for("p") == ("P", False, False) and extended_code("p") == ord("p")
     assert extended_code("P") == 0 and extended_code("\n") == 0 and extended_code("?") == 0

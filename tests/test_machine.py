@@ -203,8 +203,8 @@ def test_cpu_fast_paths_match_py65_for_every_opcode():
 
     from py65.devices.mpu6502 import MPU
 
-    from aim65.bus import Bus
-    from aim65.cpu import CPU
+    from aim65.core.bus import Bus
+    from aim65.core.cpu import CPU
 
     rng = random.Random(6502)
     base = list(rng.randbytes(0x10000))

@@ -2,7 +2,7 @@
 import pytest
 from chip_rigs import chip_rig
 
-from aim65.pia6520 import PIA6520
+from aim65.devices.pia6520 import PIA6520
 
 RA, CRA, RB, CRB = 0xAC00, 0xAC01, 0xAC02, 0xAC03
 

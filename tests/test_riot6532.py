@@ -2,7 +2,7 @@
 import pytest
 from chip_rigs import at, chip_rig
 
-from aim65.riot6532 import RIOT6532
+from aim65.devices.riot6532 import RIOT6532
 
 
 @pytest.fixture

@@ -7,11 +7,11 @@ import sys
 
 import pytest
 
-from aim65.thesis import PoseError, collapse_repeats, parse_pose
+from thesis.session import PoseError, collapse_repeats, parse_pose
 
 
 def thesis(*args, input_text=None, timeout=600):
-    return subprocess.run([sys.executable, "-m", "aim65", "thesis", *args], capture_output=True, text=True,
+    return subprocess.run([sys.executable, "-m", "cli", "thesis", *args], capture_output=True, text=True,
                           input=input_text, timeout=timeout)
 
 

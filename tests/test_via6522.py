@@ -2,7 +2,7 @@
 import pytest
 from chip_rigs import at, chip_rig
 
-from aim65.via6522 import VIA6522
+from aim65.devices.via6522 import VIA6522
 
 BASE = 0xA000
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from command_rigs import run_subcommand
 
-from peripherals import workspace as ws
+from thesis import workspace as ws
 
 
 @pytest.fixture(scope="module")

@@ -178,7 +178,7 @@ class Console:
         fd = sys.stdin.fileno()
         saved = termios.tcgetattr(fd)
         tty.setcbreak(fd)                      # keys one by one, no echo; Ctrl-C still a signal
-        keyboard = self.m.keyboard
+        typist = self.m.typist
         end = None if max_cycles is None else self.m.cycles + max_cycles
         try:
             while True:
@@ -189,14 +189,14 @@ class Console:
                     return stop
                 if end is not None and self.m.cycles >= end:
                     return stop
-                wait = None if stop.reason == "keywait" and not keyboard.queue else 0
+                wait = None if stop.reason == "keywait" and not typist.queue else 0
                 try:
                     while select.select([fd], [], [], wait)[0]:
                         data = os.read(fd, 256)
                         if not data:
                             return stop
                         text = data.decode("latin-1").replace("\r", "\n").replace("\b", "\x7f")
-                        keyboard.type(text)
+                        self.m.type(text)
                         wait = 0
                 except KeyboardInterrupt:
                     return self.dbg._stop("interrupt", "Ctrl-C")
@@ -387,7 +387,7 @@ class Console:
 
     def do_type(self, args):
         text = " ".join(args).replace("\\n", "\n")
-        self.m.keyboard.type(text)
+        self.m.type(text)
         self.say(f"typed {len(text)} keys")
 
     # -- the rest -------------------------------------------------------------------------

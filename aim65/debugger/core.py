@@ -105,9 +105,9 @@ class Watch:
 
 
 class Debugger:
-    def __init__(self, machine, robot=None, history_size: int = 256) -> None:
+    def __init__(self, machine, history_size: int = 256) -> None:
         self.m = machine
-        self.robot = robot if robot is not None else getattr(machine, "robot", None)
+        self.robot = machine.peripherals.get("robot")
         self.points: dict[int, Breakpoint | Watch] = {}
         self._next_id = 1
         self.history: deque = deque(maxlen=history_size)

@@ -4,7 +4,7 @@ from __future__ import annotations
 from functools import lru_cache
 from pathlib import Path
 
-from aim65.rombuild import Rom, assemble
+from aim65.firmware.assemble import Rom, assemble
 
 SRC = Path(__file__).resolve().parent
 NEW_SRC = SRC / "monitor"

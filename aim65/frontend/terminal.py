@@ -1,10 +1,10 @@
 """The interactive front end: the host terminal as the AIM's keyboard and display line.
 
-The terminal is put in raw mode; typed keys go to the keyboard queue (RETURN,
-DEL, lowercase as capitals), except '[' (F1, BASIC's break key), which is
-pressed at once so that a running program can be broken. The terminal stream
-is shown as a terminal would show it (CR as a new line, rubout erasing the last
-character). With the robot attached, its status line stays on the last row.
+The terminal is put in raw mode; typed keys go to a person-like typist
+(`aim65/typist.py` HumanTypist: each key held and released for human times, in
+the order typed; '[' is F1, BASIC's break key). The display stream is shown as
+a terminal would show it (CR as a new line, rubout erasing the last character).
+With the robot attached, its status line stays on the last row.
 
 The machine runs in slices; when it waits for a key the host sleeps in select()
 until one arrives, unless a timed event is pending (a leg still moving), in which
@@ -20,9 +20,9 @@ import shutil
 import sys
 import time
 
+from aim65.core.scheduler import NEVER
 from aim65.frontend.scripted import BootError, boot
-from aim65.keyboard import F1
-from aim65.scheduler import NEVER
+from aim65.typist import HumanTypist
 
 SLICE_CYCLES = 20_000
 IDLE_TICK_S = 0.01
@@ -44,9 +44,11 @@ def terminal_text(value: int) -> str:
 
 
 class TerminalSession:
-    def __init__(self, machine, robot=None, in_fd: int = 0, out_fd: int = 1, on_interrupt=None) -> None:
+    def __init__(self, machine, in_fd: int = 0, out_fd: int = 1, on_interrupt=None) -> None:
         self.machine = machine
-        self.robot = robot
+        self.robot = machine.peripherals.get("robot")
+        self.typist = HumanTypist(machine)
+        machine.use_typist(self.typist)
         self.in_fd = in_fd
         self.out_fd = out_fd
         self.on_interrupt = on_interrupt
@@ -82,7 +84,7 @@ class TerminalSession:
     # -- input ------------------------------------------------------------
 
     def feed(self, data: bytes) -> None:
-        keyboard = self.machine.keyboard
+        machine = self.machine
         for b in data:
             if b == CTRL_C:
                 if self.on_interrupt is None or not self.on_interrupt(self.machine):
@@ -90,14 +92,12 @@ class TerminalSession:
                     return
                 continue
             if b in (0x0D, 0x0A):
-                keyboard.type("\n")
+                machine.type("\n")
                 self.returns_typed += 1
             elif b in (0x7F, 0x08):
-                keyboard.type("\x7f")
-            elif b == ord("["):
-                keyboard.press_now(F1)
+                machine.type("\x7f")
             else:
-                keyboard.type(chr(b))
+                machine.type(chr(b))
 
     def read_available(self, timeout: float) -> bool:
         ready, _, _ = select.select([self.in_fd], [], [], timeout)
@@ -126,7 +126,7 @@ class TerminalSession:
             self.show_status()
             if reason == "keywait":
                 # the dialogue is over only once BASIC has taken both RETURNs from the queue
-                if program is not None and self.returns_typed >= 2 and not machine.keyboard.queue:
+                if program is not None and self.returns_typed >= 2 and not self.typist.queue:
                     self._load(program)
                     program = None
                 self.wait_for_key()
@@ -138,22 +138,22 @@ class TerminalSession:
     def wait_for_key(self) -> None:
         """Sleep until a key arrives; keep emulated time going while an event is pending."""
         machine = self.machine
-        keyboard = machine.keyboard
-        while not self.quit and not keyboard.queue:
+        typist = self.typist
+        while not self.quit and not typist.queue:
             self.show_status(force=True)
             if machine.scheduler.next_event() == NEVER:
                 self.read_available(None)
                 continue
             start = time.monotonic()
-            keyboard.stop_at_keywait = False
+            typist.stop_at_keywait = False
             try:
                 machine.run(IDLE_TICK_CYCLES)
             finally:
-                keyboard.stop_at_keywait = True
+                typist.stop_at_keywait = True
             self.read_available(max(0.0, IDLE_TICK_S - (time.monotonic() - start)))
 
     def _load(self, program: str) -> None:
-        from aim65.loader import LoadError, load_program
+        from basic.loader import LoadError, load_program
         try:
             end = load_program(self.machine, program)
         except LoadError as exc:
@@ -162,12 +162,13 @@ class TerminalSession:
         self.write(f"[aim65: program loaded, ends at ${end:04X}]\r\n")
 
 
-def run(machine, robot=None, enter_basic: bool = True, max_cycles: int | None = None,
+def run(machine, enter_basic: bool = True, max_cycles: int | None = None,
         program: str | None = None, on_interrupt=None) -> int:
     import termios
     import tty
 
-    session = TerminalSession(machine, robot, on_interrupt=on_interrupt)
+    session = TerminalSession(machine, on_interrupt=on_interrupt)
+    robot = session.robot
     fd = sys.stdin.fileno()
     saved = termios.tcgetattr(fd)
     tty.setraw(fd)
@@ -176,14 +177,14 @@ def run(machine, robot=None, enter_basic: bool = True, max_cycles: int | None = 
             # keep the last row for the status line
             session.write(f"\x1b[1;{session._rows - 1}r\x1b[{session._rows - 1};1H")
         if not enter_basic:
-            machine.hostport.terminal_listeners.append(session.on_terminal_byte)
+            machine.stream.listeners.append(session.on_terminal_byte)
         try:
             boot(machine, enter_basic)
         except BootError as exc:
             session.write(f"aim65: {exc}\r\n")
             return 1
         if enter_basic:
-            machine.hostport.terminal_listeners.append(session.on_terminal_byte)
+            machine.stream.listeners.append(session.on_terminal_byte)
         return session.loop(max_cycles, program)
     finally:
         if robot is not None:

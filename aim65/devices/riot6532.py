@@ -1,8 +1,10 @@
 """The 6532 RIOT (RAM, I/O, timer): 128 bytes of RAM, two ports, interval timer, PA7 edge detect.
 
 Spec: ../shared/reference/aim65-hardware.md section 4 and the 6532 data sheet.
-On the AIM the RAM is at $A400-$A47F and the I/O at $A480-$A49F; `read`/`write`
-take the full address and decode bit 7 (RAM or I/O) and bits 0-4:
+On the AIM the RAM is at $A400-$A47F and the I/O at $A480-$A49F. The 128 bytes of
+RAM are plain memory on the bus (code runs from them: the monitor builds small
+routines there), so this model is the I/O part only: `read`/`write` take the
+register offset the bus gives (0-$1F) and decode bits 0-4:
 
   I/O, A2 = 0: A1A0 = 0 DRA, 1 DDRA, 2 DRB, 3 DDRB (read and write)
   I/O, A2 = 1, write, A4 = 1: start the timer with N at /1 /8 /64 /1024 (A1A0);
@@ -28,7 +30,7 @@ model reads `output_levels("A")` from its port-B input source, so it sees every 
 """
 from __future__ import annotations
 
-from aim65.ports import PortPins, merge_drivers
+from aim65.devices.ports import PortPins, merge_drivers
 
 NEVER = float("inf")
 
@@ -42,7 +44,6 @@ class RIOT6532(PortPins):
         self.scheduler = scheduler
         self.irq = irq
         self.name = name
-        self.ram = bytearray(128)
         self._init_ports()
         # timer: counter reads _t_n0 at _t_t0, then decrements every _t_div cycles
         self._t_t0 = 0
@@ -121,8 +122,6 @@ class RIOT6532(PortPins):
     # ------------------------------------------------------------------ bus
 
     def read(self, addr: int) -> int:
-        if not addr & 0x80:
-            return self.ram[addr & 0x7F]
         reg = addr & 0x1F
         now = self.scheduler.now
         self._catch_up(now)
@@ -150,8 +149,6 @@ class RIOT6532(PortPins):
 
     def peek(self, addr: int) -> int:
         """What a read would return, without side effects (no flag clearing, no input sources)."""
-        if not addr & 0x80:
-            return self.ram[addr & 0x7F]
         reg = addr & 0x1F
         self._catch_up(self.scheduler.now)
         if not reg & 0x04:
@@ -165,9 +162,6 @@ class RIOT6532(PortPins):
 
     def write(self, addr: int, value: int) -> None:
         value &= 0xFF
-        if not addr & 0x80:
-            self.ram[addr & 0x7F] = value
-            return
         reg = addr & 0x1F
         now = self.scheduler.now
         self._catch_up(now)

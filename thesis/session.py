@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-PROGRAMS = Path(__file__).resolve().parents[1] / "basic" / "programs"
+PROGRAMS = Path(__file__).resolve().parent / "programs"
 LISTING_FILES = {"printed": "appendix_a.bas", "corrected": "appendix_a_corrected.bas"}
 LEG_NAMES = ("Fc", "Eb", "Da", "Cf", "Be", "Ad")     # K = 0..5 in the DATA order
 PROMPT = "PLATFORM COORDINATE SYSTEM?"
@@ -104,36 +104,33 @@ class PoseOutcome:
 class ThesisRun:
     """The machine, the boards and the program, driven pose by pose."""
 
-    def __init__(self, listing: str = "printed", machine=None, robot=None, **robot_options) -> None:
-        from aim65.machine import Machine
-        from peripherals.robot import Robot
+    def __init__(self, listing: str = "printed", machine=None, **robot_options) -> None:
+        """machine: one built with the robot (default: 4 KiB, our ROMs, RobotOptions(**robot_options))."""
+        from aim65.config import MachineConfig
+        from basic.session import machine_with_basic
+        from peripherals.robot import RobotOptions
 
         self.listing = listing
         self.source = listing_source(listing)
-        self.machine = machine if machine is not None else Machine()
-        self.robot = robot if robot is not None else Robot(self.machine.user_via, self.machine.scheduler,
-                                                           **robot_options)
+        if machine is None:
+            machine = machine_with_basic(MachineConfig(peripherals=(RobotOptions(**robot_options),)))
+        self.machine = machine
+        self.robot = machine.peripherals["robot"]
         self.running = False
         self._last_pose = None
 
     def start(self, dialogue: str = "\n\n", max_cycles: int = 50_000_000) -> str:
         """Boot, answer MEMORY SIZE?/WIDTH?, load the listing, RUN: returns what was printed."""
-        from aim65.frontend import scripted
-        from aim65.loader import load_program
+        from basic.session import boot_basic
 
-        m = self.machine
-        scripted.boot(m, enter_basic=True)
-        m.keyboard.type(dialogue)
-        reason = m.run(max_cycles)
-        if reason != "keywait":
-            raise RuntimeError(f"BASIC's cold start did not finish ({reason})")
-        load_program(m, self.source)
+        answers = tuple(dialogue.split("\n")[:2])
+        boot_basic(self.machine, answers, self.source, max_cycles)
         return self._run_program(max_cycles)
 
     def _run_program(self, max_cycles: int) -> str:
         m = self.machine
         before = len(m.transcript)
-        m.keyboard.type("RUN\n")
+        m.type("RUN\n")
         reason = m.run(max_cycles)
         self.running = reason == "keywait" and self.at_prompt()
         return m.transcript[before:]
@@ -150,7 +147,7 @@ class ThesisRun:
         """
         m = self.machine
         before = len(m.transcript)
-        m.keyboard.type(text + "\n")
+        m.type(text + "\n")
         if progress is None:
             reason = m.run(max_cycles)
         else:

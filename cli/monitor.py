@@ -1,7 +1,8 @@
 """`aim65 monitor`: boot to the monitor's `<` prompt."""
 from __future__ import annotations
 
-from aim65.commands.session import add_machine_arguments, run_session
+from cli.options import add_machine_arguments
+from cli.session import run_session
 
 
 def register(subparsers) -> None:

@@ -25,7 +25,7 @@ nothing is ever scheduled.
 """
 from __future__ import annotations
 
-from aim65.ports import PortPins
+from aim65.devices.ports import PortPins
 
 LINES = ("CA1", "CA2", "CB1", "CB2")
 

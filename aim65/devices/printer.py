@@ -14,7 +14,13 @@ class Printer:
     def __init__(self, path=None) -> None:
         self.lines: list[str] = []
         self._line: list[str] = []
-        self._file = open(path, "w", encoding="latin-1") if path else None
+        self._file = None
+        if path:
+            self.open(path)
+
+    def open(self, path) -> None:
+        """Write every line to the file at path as it is printed."""
+        self._file = open(path, "w", encoding="latin-1")
 
     @property
     def pending(self) -> str:

@@ -80,4 +80,4 @@ def register(subparsers) -> None:
     parser.add_argument("pose", nargs="*", metavar="X0 Y0 Z0 A B G",
                         help="platform origin (inches) and Euler angles alpha beta gamma (degrees)")
     parser.add_argument("--json", action="store_true", help="print JSON")
-    parser.set_defaults(func=run, run=run)     # aim65/cli.py calls args.run
+    parser.set_defaults(run=run)

@@ -4,7 +4,8 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from aim65.commands.session import UsageError, add_machine_arguments, build_machine, read_keys
+from cli.options import UsageError, add_machine_arguments, build_machine
+from cli.session import read_keys
 
 
 def register(subparsers) -> None:
@@ -40,19 +41,19 @@ def run(args) -> int:
         except OSError as exc:
             raise UsageError(f"cannot read the program {args.load}: {exc.strerror}") from None
     keys = read_keys(args.keys) if args.keys is not None else ""
-    machine, robot = build_machine(args)
+    machine = build_machine(args)
     try:
         if args.basic:
             scripted.boot(machine, enter_basic=True)
             if program is not None:
-                from aim65.loader import load_program
+                from basic.loader import load_program
                 dialogue, keys = scripted.split_dialogue(keys or "\n\n")
-                machine.keyboard.type(dialogue)
+                machine.type(dialogue)
                 machine.run(5_000_000)
                 load_program(machine, program)
         if keys:
-            machine.keyboard.type(keys)
-        console = Console(Debugger(machine, robot))
+            machine.type(keys)
+        console = Console(Debugger(machine))
         console.say(f"aim65 debugger: {console.dbg.registers_line()}   "
                     f"{console.dbg.disasm.one(machine.cpu.pc)[1]}   (help lists the commands)")
         if commands is not None:
@@ -64,7 +65,7 @@ def run(args) -> int:
         console.dbg.trace_to(None)
         if args.report:
             from aim65.report import write_report
-            write_report(args.report, machine, robot)
+            write_report(args.report, machine)
     finally:
         machine.close()
     return 0

@@ -2,7 +2,7 @@
 
 For every pose typed into the emulated program (real 6502 BASIC, real VIA, real
 boards) we compare what the controller registers end up holding with what the
-listing model (`peripherals.listing_model`) says that listing commands, and, for
+listing model (`thesis.listing_model`) says that listing commands, and, for
 the corrected listing, the counters after the movement with the thesis's own
 inverse kinematics (`peripherals.kinematics`). Used by tests/test_fidelity.py and
 benchmarks/fidelity.py (which prints the figures quoted in docs/fidelity.md).

@@ -46,7 +46,7 @@ debugger), `release_input(port, mask)`, `control_level(line)`, `timer_value(n, c
 """
 from __future__ import annotations
 
-from aim65.ports import PortPins, merge_drivers
+from aim65.devices.ports import PortPins, merge_drivers
 
 NEVER = float("inf")
 

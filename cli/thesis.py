@@ -16,11 +16,12 @@ import argparse
 import shutil
 import sys
 
-from aim65.commands.session import UsageError, add_machine_arguments, build_machine, read_keys
+from cli.options import UsageError, add_machine_arguments, build_machine
+from cli.session import read_keys
 
 
 def _pose(text: str):
-    from aim65.thesis import PoseError, parse_pose
+    from thesis.session import PoseError, parse_pose
     try:
         return parse_pose(text)
     except PoseError as exc:
@@ -41,7 +42,7 @@ def register(subparsers) -> None:
 
 def _show(outcome, prompt: str, out) -> None:
     """The prompt with the typed pose, what the program printed (WAIT collapsed), the leg table."""
-    from aim65.thesis import PROMPT, collapse_repeats
+    from thesis.session import PROMPT, collapse_repeats
     if outcome.restarted:
         out.write("(the program had stopped: RUN typed again)\n")
     lines = outcome.output.split("\n")
@@ -64,22 +65,23 @@ def _prompt(machine) -> str:
 
 
 def run(args) -> int:
-    from aim65.thesis import PROMPT, PoseError, ThesisRun, parse_pose
+    from thesis.session import PROMPT, PoseError, ThesisRun, parse_pose
 
     if getattr(args, "no_robot", False):
         raise UsageError("aim65 thesis needs the robot (drop --no-robot)")
     if args.load if hasattr(args, "load") else False:
         raise UsageError("aim65 thesis loads its own program")
     keys = read_keys(args.keys) if args.keys is not None else None
-    machine, robot = build_machine(args)
+    machine = build_machine(args)
+    robot = machine.peripherals["robot"]
     out = sys.stdout
     outcomes = []
     status = 0
     try:
-        session = ThesisRun(args.program, machine=machine, robot=robot)
+        session = ThesisRun(args.program, machine=machine)
         first = session.start()
         if keys is not None:
-            machine.keyboard.type(keys)
+            machine.type(keys)
             reason = machine.run(args.max_cycles)
             sys.stdout.buffer.write(machine.transcript.encode("latin-1"))
             status = 0 if reason == "keywait" else 1
@@ -132,7 +134,7 @@ def run(args) -> int:
                     _show(outcome, "", out)
                     out.write(_prompt(machine))
         if args.png and outcomes:
-            from peripherals.picture import MissingMatplotlib, draw_outcomes
+            from thesis.picture import MissingMatplotlib, draw_outcomes
             try:
                 draw_outcomes(outcomes, args.png)
             except MissingMatplotlib as exc:
@@ -141,7 +143,7 @@ def run(args) -> int:
             import json
 
             from aim65.report import _plain, machine_report
-            report = machine_report(machine, robot)
+            report = machine_report(machine)
             report["program"] = args.program
             report["transcript"] = machine.transcript
             report["poses"] = [{"pose": o.pose, "message": o.message, "registers": o.report["registers"],

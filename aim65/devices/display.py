@@ -13,7 +13,7 @@ WRITE_LOW = 0x80
 
 class Display:
     def __init__(self) -> None:
-        self.chars = [" "] * WIDTH
+        self.codes = [0x20] * WIDTH       # what each position's chip holds (7 bits)
         self.cursors = [False] * WIDTH
         self._port_a = 0xFF
         self._port_b = 0xFF
@@ -21,8 +21,14 @@ class Display:
 
     @property
     def text(self) -> str:
-        """The 20 characters shown now."""
-        return "".join(self.chars)
+        """The 20 characters shown now (codes outside $20-$7E as blanks)."""
+        return "".join(chr(c) if 0x20 <= c < 0x7F else " " for c in self.codes)
+
+    @property
+    def transcript_text(self) -> str:
+        """The 20 positions as the monitor transcripts write them: codes outside
+        $20-$7E as {XX}."""
+        return "".join(chr(c) if 0x20 <= c < 0x7F else f"{{{c:02X}}}" for c in self.codes)
 
     @property
     def cursor(self) -> int | None:
@@ -57,8 +63,7 @@ class Display:
             if enables & (1 << chip):
                 pos = chip * 4 + digit
                 if data & 0x80:
-                    ch = data & 0x7F
-                    self.chars[pos] = chr(ch) if 0x20 <= ch < 0x7F else " "
+                    self.codes[pos] = data & 0x7F
                 else:
                     self.cursors[pos] = bool(data & 0x01)
                 self.writes += 1

@@ -45,7 +45,7 @@ def load_program(machine, source: str) -> int:
         return machine.peek(addr) | machine.peek(addr + 1) << 8
 
     txttab = word(TXTTAB) or DEFAULT_TXTTAB
-    memsiz = word(MEMSIZ) or machine.bus.ram_top
+    memsiz = word(MEMSIZ) or machine.ram_kib * 1024
     image = build_image(source, txttab, memsiz)
     for addr, value in image.memory().items():
         machine.poke(addr, value)

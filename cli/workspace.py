@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import sys
 
-from peripherals import workspace as ws
+from thesis import workspace as ws
 from peripherals.leg import MAX_LENGTH_IN, MIN_LENGTH_IN
 
 PLOT_INSTALL = "pip install matplotlib  (or: pip install -e '.[plot]' in the project)"
@@ -84,4 +84,4 @@ def register(subparsers) -> None:
     parser.add_argument("--png", metavar="FILE",
                         help=f"draw the section(s) (needs matplotlib: {PLOT_INSTALL})")
     parser.add_argument("--text", action="store_true", help="print the text grid also when drawing a PNG")
-    parser.set_defaults(func=run, run=run)
+    parser.set_defaults(run=run)

@@ -11,12 +11,12 @@ import importlib
 import sys
 
 SUBCOMMAND_MODULES = (
-    "aim65.commands.basic",
-    "aim65.commands.monitor",
-    "aim65.commands.thesis",
-    "aim65.commands.debug",
-    "peripherals.commands.ik",
-    "peripherals.commands.workspace",
+    "cli.basic",
+    "cli.monitor",
+    "cli.thesis",
+    "cli.debug",
+    "cli.ik",
+    "cli.workspace",
 )
 
 
@@ -63,7 +63,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
-    from aim65.commands.session import UsageError
+    from cli.session import UsageError
 
     parser = build_parser()
     args = parser.parse_args(argv)

@@ -9,8 +9,8 @@ stream is kept raw (`terminal_bytes`) and in the conformance format
 """
 from __future__ import annotations
 
-from aim65.printer import Printer
-from aim65.tape import TapeDeck
+from aim65.devices.printer import Printer
+from aim65.devices.tape import TapeDeck
 
 BASE = 0xA7F0
 TERMOUT, PRINTER, TAPEDATA, TAPECTL, TAPENAME, KEYCHAR = range(6)
@@ -41,9 +41,7 @@ class HostPort:
             return self.tape.read_byte()
         if reg == TAPECTL:
             return self._status
-        if reg == KEYCHAR and self.keyboard is not None:
-            return self.keyboard.held_extended_code()
-        return 0
+        return 0          # KEYCHAR: keys the matrix cannot make are typed at GETKY now
 
     def peek(self, addr: int) -> int:
         return self._status if addr & 0x0F == TAPECTL else 0

@@ -1,3 +1,0 @@
-from aim65.cli import main
-
-raise SystemExit(main())

@@ -1,1 +1,0 @@
-"""The `aim65` subcommands: each module offers register(subparsers)."""
