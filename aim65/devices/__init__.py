@@ -1,0 +1,1 @@
+"""Models of the AIM 65's chips and of the devices wired to their pins."""
