@@ -23,11 +23,11 @@ from dataclasses import dataclass
 from aim65.config import MONITOR_SOCKETS, SOCKETS, MachineConfig, RomImage
 from aim65.core.bus import Region
 from aim65.devices.display import Display
-from aim65.devices.hostport import BASE as HOSTPORT_BASE
 from aim65.devices.hostport import HostPort
 from aim65.devices.keyboard import Keyboard
 from aim65.devices.pia6520 import PIA6520
 from aim65.devices.printer import Printer
+from aim65.devices.printer_head import PrinterHead
 from aim65.devices.riot6532 import RIOT6532
 from aim65.devices.tape import TapeDeck
 from aim65.devices.via6522 import VIA6522
@@ -54,7 +54,8 @@ MEMORY_MAP: tuple[MapEntry, ...] = (
     MapEntry(0xA400, 0xA47F, "riot_ram", "RIOT RAM: the monitor's variables (code runs here too)"),
     MapEntry(0xA480, 0xA49F, "riot", "RIOT registers: keyboard matrix, interval timer", 0x1F),
     MapEntry(0xA7F0, 0xA7FF, "hostport", "emulator-only host port used by the old monitor", 0x0F),
-    MapEntry(0xA800, 0xABFF, "system_via", "system 6522 VIA (Z32): printer, TTY, cassette, KB/TTY switch", 0x0F),
+    MapEntry(0xA800, 0xABFF, "system_via", "system 6522 VIA (Z32): printer, TTY, cassette, KB/TTY switch",
+             0x0F),
     MapEntry(0xAC00, 0xAFFF, "pia", "6520 PIA (Z30): the 20-character display, mirrored every 4 bytes", 0x03),
     MapEntry(0xB000, 0xBFFF, "Z26", "ROM socket Z26: BASIC ROM 1"),
     MapEntry(0xC000, 0xCFFF, "Z25", "ROM socket Z25: BASIC ROM 2"),
@@ -91,8 +92,7 @@ def build(machine, config: MachineConfig) -> None:
     machine.pia = PIA6520(sched, irq, name="PIA")
     machine.keyboard = Keyboard(sched)
     machine.display = Display()
-    machine.printer = Printer(None)
-    machine.hostport = HostPort(machine.printer, TapeDeck("."), machine.keyboard)
+    machine.hostport = HostPort(Printer(None), TapeDeck("."), machine.keyboard)
     devices = {"user_via": machine.user_via, "system_via": machine.system_via, "riot": machine.riot,
                "pia": machine.pia, "hostport": machine.hostport}
 
@@ -108,6 +108,9 @@ def build(machine, config: MachineConfig) -> None:
     for rom in machine.roms:
         bus.map(Region(rom.address, rom.end, "rom", rom.name), rom.data)
         machine.labels.update(rom.labels)
+    monitor_image = bytes(bus.ram[0xE000:0x10000])
+    machine.printer = PrinterHead(machine.system_via, sched, monitor_image=monitor_image,
+                                  powered=config.printer)
 
     set_switches(machine, kb=not config.tty)
     machine.keyboard.attach(machine.riot)

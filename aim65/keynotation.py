@@ -36,6 +36,7 @@ class Key:
     label: str = ""
     code: int | None = None
     poll: int = 0
+    at_get: bool = False           # also goes down at a GET (the raw BASIC scripts)
 
     @property
     def chord(self) -> tuple[str, bool, bool]:
@@ -117,14 +118,15 @@ def parse_monitor_keys(text: str) -> list:
 
 
 def parse_raw_keys(text: str) -> list:
-    """Every character one key press (newline = RETURN), as the BASIC transcripts type."""
+    """Every character one key press (newline = RETURN), as the BASIC transcripts type; a
+    program's GET takes the next key as a key wait would."""
     items = []
     for ch in text:
         chord = kb.chord_for(ch)
         if chord is not None:
-            items.append(Key(*chord, label=_label(ch)))
+            items.append(Key(*chord, label=_label(ch), at_get=True))
         elif ord(ch) < 0x100:
-            items.append(Key(STAND_IN, label=_label(ch), code=ord(ch)))
+            items.append(Key(STAND_IN, label=_label(ch), code=ord(ch), at_get=True))
     return items
 
 

@@ -336,7 +336,7 @@ class Machine:
 
     def close(self) -> None:
         self.hostport.tape.close()
-        self.printer.close()
+        self.hostport.printer.close()
         for device in self.peripherals.values():
             close = getattr(device, "close", None)
             if close is not None:

@@ -18,7 +18,8 @@ not wait.
   the same way: the key that resumes it goes down after the pause has seen the
   keyboard empty.
 - A `{POLL n}` key goes down at the n-th look after the previous key came up
-  (or at a key wait, if that comes first).
+  (or at a key wait, if that comes first). A raw script's key (BASIC's) also goes
+  down at a GET, which asks for the next key as a key wait does.
 - A key stays down until the keyboard routine has decoded it (GETKY returns) or
   for HOLD_LIMIT cycles if nothing decodes it. A character the matrix cannot make
   goes down as a stand-in key, and GETKY's result is replaced by the character.
@@ -183,7 +184,11 @@ class ScriptTypist(_Typist):
     def _roonek_entry(self, pc: int) -> bool:
         ret, _ = _return_address(self.machine)
         if ret < MONITOR_ROM_START:
-            self._look()
+            head = self.queue[0] if self.queue else None
+            if self.down is None and isinstance(head, Key) and head.at_get and not head.poll:
+                self._press_next()
+            else:
+                self._look()
         return False
 
     def _before_scan(self, columns: int, cycle: int) -> None:

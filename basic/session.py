@@ -36,3 +36,20 @@ def machine_with_basic(config=None, **options):
     from aim65.machine import Machine
     from basic.build import with_our_basic
     return Machine(with_our_basic(config or MachineConfig(**options)))
+
+
+def run_case(keys: str, ram_kib: int = 4, config=None, max_cycles: int = 2_000_000_000) -> tuple[str, str]:
+    """One BASIC conformance case on a fresh machine (our ROMs unless config says otherwise):
+    (the display stream from BASIC's cold start, the stop reason)."""
+    from aim65.frontend.scripted import run_keys
+    machine = machine_with_basic(ram_kib=ram_kib) if config is None else _machine(config)
+    machine.set_stop_on_open_bus(True)
+    boot(machine, enter_basic=True)
+    reason = run_keys(machine, keys, max_cycles=max_cycles)
+    machine.close()
+    return machine.transcript, reason
+
+
+def _machine(config):
+    from aim65.machine import Machine
+    return Machine(config)

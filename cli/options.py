@@ -178,7 +178,8 @@ def check_output_path(path: str | None, option: str) -> None:
 
 def machine_config(args, with_robot: bool = True) -> MachineConfig:
     """The MachineConfig the options describe (every ROM file read and checked)."""
-    config = MachineConfig(ram_kib=args.ram, step=getattr(args, "step", False), tty=getattr(args, "tty", False))
+    config = MachineConfig(ram_kib=args.ram, step=getattr(args, "step", False),
+                           tty=getattr(args, "tty", False))
     if getattr(args, "monitor_rom", None) == "new":
         config = MachineConfig(**{**config.__dict__, "monitor": "new"})
     elif getattr(args, "monitor_rom", None):
@@ -240,5 +241,11 @@ def build_machine(args, with_robot: bool = True):
         raise SystemExit(f"aim65: cannot build a ROM: {str(exc).splitlines()[0]}") from None
     machine.hostport.tape.folder = tape
     if args.printer:
-        machine.printer.open(args.printer)
+        paper = open(args.printer, "w", encoding="latin-1")
+
+        def log(line, text):
+            paper.write(text.rstrip() + "\n")
+            paper.flush()
+        machine.printer.add_line_listener(log)
+        machine.hostport.printer.listeners.append(log)
     return machine

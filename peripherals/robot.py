@@ -30,7 +30,7 @@ from peripherals import ls138
 from peripherals.andgate import and_all
 from peripherals.board import ControllerBoard
 from peripherals.inverter import invert
-from peripherals.leg import MAX_LENGTH_IN, MIN_LENGTH_IN, TURNS_PER_INCH
+from peripherals.leg import MIN_LENGTH_IN, TURNS_PER_INCH
 from peripherals.motor import BACKWARD, FORWARD
 
 CLOCK_HZ = 1_000_000

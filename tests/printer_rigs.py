@@ -1,7 +1,7 @@
 """A test ROM that prints the way the monitor reference (B4) says the firmware does, and its font.
 
 The ROM runs a list of jobs from RAM at JOBS, then writes RESULT and waits for a key
-(an idle keyboard poll: the run stops with "keywait"). A job is a kind byte and its data:
+(at the monitor's key-wait entry GETKY, $EC43: the run stops with "keywait"). A job is a kind byte and its data:
   KIND_TEXT: 20 character codes, printed with the test font (glyph of bits 0-5);
   KIND_FEED: nothing (a paper feed: the line cycle with no pattern);
   KIND_RAW:  90 pairs (port A, port B bits 0-1), the elements to fire at each dot;
@@ -17,10 +17,11 @@ then PCR $E1 (motor off).
 """
 from __future__ import annotations
 
-from machine_rigs import EMPTY_BASIC, assemble_monitor
+from rigs import assemble_monitor
 
 from aim65.devices.printer_font import COLUMNS, glyph_char
 from aim65.devices.printer_head import PrinterHead
+from aim65.config import MachineConfig
 from aim65.machine import Machine
 
 JOBS = 0x0300
@@ -183,14 +184,7 @@ down:
     lda #%(down)d
     sta RESULT
 idle:                       ; wait for a key: the run ends here
-    lda #$ff
-    sta DDRA2
-    lda #$00
-    sta DDRB2
-    sta DRA2
-idle_poll:
-    lda DRB2
-    jmp idle_poll
+    jmp GETKY
 
 job_length:
     .byte 1, 21, 1, 181
@@ -379,9 +373,10 @@ font:
 
 def printer_rom() -> bytes:
     """The test ROM's 8 KiB image (assembled once per source, cached)."""
-    return assemble_monitor(PRINTER_ROM % {
-        "jobs": JOBS, "result": RESULT, "done": RESULT_DONE, "down": RESULT_DOWN,
-        "text": KIND_TEXT, "feed": KIND_FEED, "font": FONT_SOURCE})
+    return assemble_monitor(
+        PRINTER_ROM % {"jobs": JOBS, "result": RESULT, "done": RESULT_DONE, "down": RESULT_DOWN,
+                       "text": KIND_TEXT, "feed": KIND_FEED, "font": FONT_SOURCE}
+        + "\n.advance $EC43\nGETKY:\n    jmp GETKY\n")
 
 
 def text_job(text: str) -> bytes:
@@ -407,7 +402,8 @@ def raw_job(patterns) -> bytes:
 def printer_machine(jobs, font_from_image: bool = True, **head_options):
     """A machine running the test ROM with the jobs in RAM and a print head on its system VIA."""
     image = printer_rom()
-    machine = Machine(basic_rom=EMPTY_BASIC, monitor_rom=image)
+    # the board's own head switched off: the test's head, with the options under test, prints
+    machine = Machine(MachineConfig(printer=False).with_rom('Z23+Z22', image))
     head = PrinterHead(machine.system_via, machine.scheduler,
                        monitor_image=image if font_from_image else None, **head_options)
     data = b"".join(jobs) + bytes([KIND_END])

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import pytest
 
-from aim65.frontend.scripted import run_case
+from basic.session import run_case
 
 if os.environ.get("AIM65_QA_BASIC_SRC"):
     import basic.build as _build

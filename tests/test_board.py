@@ -1,5 +1,5 @@
 """The controller boards driven through the user VIA's pins (Table IV-1, Figure 4-5)."""
-from robot_rig import DDRA, DDRB, ORA, ORB, Rig
+from rigs import DDRA, DDRB, ORA, ORB, RobotRig
 
 from peripherals.board import ControllerBoard
 from peripherals.motor import BACKWARD, FORWARD, STOP
@@ -19,7 +19,7 @@ def outputs_ready(rig, ora=0):
 
 
 def test_power_up_state_is_parked_and_complete():
-    rig = Rig()
+    rig = RobotRig()
     report = rig.robot.report()
     assert report == {"registers": [0] * 6, "counters": [0] * 6, "motors": [STOP] * 6,
                       "lengths_in": [15.5] * 6, "movement_complete": True}
@@ -27,7 +27,7 @@ def test_power_up_state_is_parked_and_complete():
 
 
 def test_register_loads_when_selected_not_when_deselected():
-    rig = Rig()
+    rig = RobotRig()
     outputs_ready(rig, ora=123)
     assert registers(rig) == [0] * 6
     rig.poke(ORB, 2)                        # select 2: the clock rises
@@ -41,7 +41,7 @@ def test_register_loads_when_selected_not_when_deselected():
 
 
 def test_selecting_6_or_7_loads_nothing():
-    rig = Rig()
+    rig = RobotRig()
     outputs_ready(rig, ora=200)
     for select in (6, 7, 6, 7):
         rig.poke(ORB, select)
@@ -51,7 +51,7 @@ def test_selecting_6_or_7_loads_nothing():
 
 
 def test_select_with_pb6_and_pb7_loads_bits_8_and_9():
-    rig = Rig()
+    rig = RobotRig()
     outputs_ready(rig, ora=40)
     rig.poke(ORB, 64 + 4)                   # the program's K1 = 64 + K
     rig.poke(ORB, 7)
@@ -60,7 +60,7 @@ def test_select_with_pb6_and_pb7_loads_bits_8_and_9():
 
 
 def test_final_poke_reselects_controller_0_with_the_last_low_byte():
-    rig = Rig()
+    rig = RobotRig()
     rig.load(4, 296)                        # leg 5 of pose 0,0,22.6: PA = 40, PB6 = 1
     rig.poke(DDRB, 239)
     rig.poke(ORB, 0)                        # line 930
@@ -69,21 +69,21 @@ def test_final_poke_reselects_controller_0_with_the_last_low_byte():
 
 def test_ddrb_write_with_orb_zero_selects_controller_0():
     # After reset ORB = 0, so making PB0-PB2 outputs selects controller 0 at once.
-    rig = Rig(registers=[5] * 6, counters=[5] * 6, lengths_in=[15.5 + 5 / 32] * 6)
+    rig = RobotRig(registers=[5] * 6, counters=[5] * 6, lengths_in=[15.5 + 5 / 32] * 6)
     rig.poke(DDRA, 255)                     # PA = ORA = 0
     rig.poke(DDRB, 239)
     assert registers(rig) == [0, 5, 5, 5, 5, 5]
 
 
 def test_undriven_pins_float_high_and_select_nothing():
-    rig = Rig()
+    rig = RobotRig()
     assert rig.robot.select == 7 and rig.robot.data == 0x3FF
     rig.poke(ORB, 0)                        # DDRB still 0: the pins stay high
     assert registers(rig) == [0] * 6
 
 
 def test_pb4_follows_the_six_comparators():
-    rig = Rig()
+    rig = RobotRig()
     rig.load(3, 2)
     assert not rig.movement_complete()
     assert rig.robot.report()["motors"][3] == FORWARD
@@ -99,14 +99,14 @@ def test_pb4_follows_the_six_comparators():
 
 def test_pb4_reads_low_while_pb4_is_an_output_bit_is_not_our_concern():
     # PB4 is an input only with DDRB bit 4 = 0: with DDRB = $FF the ORB latch is read.
-    rig = Rig()
+    rig = RobotRig()
     rig.poke(DDRB, 0xFF)
     rig.poke(ORB, 0x07)
     assert rig.peek(ORB) == 0x07
 
 
 def test_leg_driven_beyond_its_stop_stalls_and_pb4_never_rises():
-    rig = Rig(trace=True)
+    rig = RobotRig(trace=True)
     rig.load(1, 400)                        # 400 counts = 28 in: past the 25.5 in stop
     rig.poke(ORB, 7)
     rig.advance(400 * TURN)
@@ -125,7 +125,7 @@ def test_leg_driven_beyond_its_stop_stalls_and_pb4_never_rises():
 
 
 def test_leg_runs_backward_to_a_smaller_register():
-    rig = Rig(lengths_in=[20.5] * 6)
+    rig = RobotRig(lengths_in=[20.5] * 6)
     assert rig.robot.report()["counters"] == [160] * 6
     rig.load(0, 150)
     assert rig.robot.report()["motors"][0] == BACKWARD
@@ -136,7 +136,7 @@ def test_leg_runs_backward_to_a_smaller_register():
 
 
 def test_power_up_mismatch_moves_the_legs_at_once():
-    rig = Rig(registers=[3, 0, 0, 0, 0, 0])
+    rig = RobotRig(registers=[3, 0, 0, 0, 0, 0])
     assert rig.robot.report()["motors"][0] == FORWARD
     rig.advance(3 * TURN)
     assert rig.movement_complete()
@@ -183,7 +183,7 @@ def program_pokes(rig, counts):
 
 def test_printed_program_pose_0_0_20_loads_the_observed_registers():
     # N(K) of the as-printed program for pose 0,0,20 (swapped joints, O(K) = Y3 - Z2).
-    rig = Rig()
+    rig = RobotRig()
     program_pokes(rig, [190, 221, 195, 195, 221])
     assert registers(rig) == [221, 221, 195, 195, 221, 0]
     while rig.peek(ORB) != 16:                               # 940-960
@@ -192,6 +192,6 @@ def test_printed_program_pose_0_0_20_loads_the_observed_registers():
 
 
 def test_printed_program_pose_0_0_22_6_loads_the_observed_registers():
-    rig = Rig()
+    rig = RobotRig()
     program_pokes(rig, [268, 296, 273, 273, 296])
     assert registers(rig) == [40, 296, 273, 273, 296, 0]

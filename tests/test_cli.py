@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from aim65 import loader
+from basic import loader
 from cli.main import main
 
 REPO = Path(__file__).resolve().parents[1]
@@ -111,10 +111,11 @@ def test_python_dash_m_and_stdin_keys(empty_rom):
 
 
 def test_load_program_sets_the_genuine_pointers():
-    from machine_rigs import EMPTY_BASIC, KEY_ECHO, assemble_monitor
+    from rigs import KEY_ECHO, assemble_monitor
 
+    from aim65.config import MachineConfig
     from aim65.machine import Machine
-    m = Machine(basic_rom=EMPTY_BASIC, monitor_rom=assemble_monitor(KEY_ECHO))
+    m = Machine(MachineConfig().with_rom('Z23+Z22', assemble_monitor(KEY_ECHO)))
     m.poke(0x73, 0x12)
     m.poke(0x74, 0x02)                                   # TXTTAB = $0212
     end = loader.load_program(m, "20 X=2\n10 PRINT X\n")

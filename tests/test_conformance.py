@@ -1,51 +1,41 @@
-"""Every conformance transcript (recorded on the genuine machine) through our whole machine.
-
-The cases run in this process, a fresh Machine each, and a few also through the
-real command line (`python -m cli basic --keys FILE`), compared byte for byte.
-The folder is ../shared/conformance beside the repository, or $AIM65_CONFORMANCE.
-"""
+"""Every transcript of the genuine AIM 65 BASIC (../shared/conformance) through our whole
+machine, byte for byte: in this process (a fresh machine each) and, for a few, through
+the real command line (`aim65 basic --keys FILE`)."""
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
+from conftest import REPO, SHARED, shared_folder
 
-from aim65.frontend.scripted import run_case
+from basic.session import run_case
 
-REPO = Path(__file__).resolve().parents[1]
-FOLDER = Path(os.environ.get("AIM65_CONFORMANCE") or REPO.parent / "shared" / "conformance")
-CASES = sorted(p.stem for p in FOLDER.glob("*.keys")) if FOLDER.is_dir() else []
-# a runaway in an unfinished interpreter must not hold up the suite
+FOLDER = SHARED / "conformance"
+CASES = sorted(p.stem for p in FOLDER.glob("*.keys")) or ["(no cases: the folder is missing)"]
+# a runaway must not hold up the suite
 MAX_CYCLES = int(os.environ.get("AIM65_CONFORMANCE_CYCLES", "30000000"))
 THROUGH_CLI = CASES[:3]
 
 
-def expected(name: str) -> str:
-    return (FOLDER / f"{name}.out").read_bytes().decode("latin-1")
-
-
-def keys(name: str) -> str:
-    return (FOLDER / f"{name}.keys").read_bytes().decode("latin-1")
-
-
-def test_conformance_folder_is_there():
-    if not FOLDER.is_dir():
-        pytest.skip(f"no conformance transcripts at {FOLDER} (set AIM65_CONFORMANCE)")
-    assert CASES, f"{FOLDER} has no *.keys files"
+def files(name: str) -> tuple[str, str]:
+    folder = shared_folder("conformance")
+    return ((folder / f"{name}.keys").read_bytes().decode("latin-1"),
+            (folder / f"{name}.out").read_bytes().decode("latin-1"))
 
 
 @pytest.mark.parametrize("name", CASES)
 def test_case(name):
-    transcript, reason = run_case(keys(name), max_cycles=MAX_CYCLES)
-    assert transcript == expected(name)
+    keys, expected = files(name)
+    transcript, reason = run_case(keys, max_cycles=MAX_CYCLES)
+    assert transcript == expected
     assert reason == "keywait"
 
 
 @pytest.mark.parametrize("name", THROUGH_CLI)
 def test_case_through_the_command_line(name):
-    proc = subprocess.run([sys.executable, "-m", "cli", "basic", "--max-cycles",
-                           str(MAX_CYCLES), "--keys", str(FOLDER / f"{name}.keys")],
+    keys, expected = files(name)
+    proc = subprocess.run([sys.executable, "-m", "cli", "basic", "--no-robot", "--max-cycles",
+                           str(MAX_CYCLES), "--keys", "-"], input=keys.encode("latin-1"),
                           capture_output=True, timeout=300, cwd=REPO)
-    assert proc.stdout.decode("latin-1") == expected(name)
+    assert proc.stdout.decode("latin-1") == expected
     assert proc.returncode == 0, proc.stderr.decode(errors="replace")

@@ -1,8 +1,9 @@
 """Display decoding of the PIA writes, the printer's 20-column paper, the host port and tapes."""
-from machine_rigs import EMPTY_BASIC, assemble_monitor
+from rigs import assemble_monitor
 
 from aim65.devices.display import Display
 from aim65.devices.hostport import HostPort
+from aim65.config import MachineConfig
 from aim65.machine import Machine
 from aim65.devices.printer import Printer
 from aim65.devices.tape import TapeDeck
@@ -56,7 +57,7 @@ done:
 
 
 def test_display_through_the_pia():
-    m = Machine(basic_rom=EMPTY_BASIC, monitor_rom=assemble_monitor(DISPLAY_ROM))
+    m = Machine(MachineConfig().with_rom('Z23+Z22', assemble_monitor(DISPLAY_ROM)))
     m.run(2000)
     assert m.display.text == " " * 19 + "Z"
 

@@ -12,7 +12,8 @@ import pytest
 
 from thesis.fidelity import FAST_PPS, compare, special_poses, workspace_poses
 from thesis.session import ThesisRun
-from peripherals import kinematics, listing_model
+from peripherals import kinematics
+from thesis import listing_model
 
 RANDOM_POSES = 150
 

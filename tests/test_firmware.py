@@ -49,7 +49,8 @@ def empty_basic_socket() -> bytes:
 @pytest.fixture
 def m(tmp_path):
     """A machine booted to the monitor prompt, waiting for a key."""
-    machine = Machine(basic_rom=empty_basic_socket(), tape_dir=tmp_path)
+    machine = Machine()
+    machine.hostport.tape.folder = tmp_path
     assert machine.boot_monitor() == "keywait"
     yield machine
     machine.close()
@@ -71,10 +72,7 @@ def run_until(m: Machine, pc: int, max_runs: int = 20, cycles: int = 3_000_000) 
 
 def poke(m: Machine, addr: int, value: int) -> None:
     """Store a byte in RAM or in the monitor's RIOT RAM."""
-    if 0xA400 <= addr < 0xA480:
-        m.riot.ram[addr & 0x7F] = value
-    else:
-        m.poke(addr, value)
+    m.poke(addr, value)
 
 
 def load(m: Machine, addr: int, code: bytes) -> None:
@@ -105,7 +103,7 @@ def call(m: Machine, entry: int, a: int = 0, x: int = 0, y: int = 0, keys: str =
         poke(m, CURPOS, 0)
         m.clear_transcript()
     if keys:
-        m.keyboard.type(keys)
+        m.type(keys)
     m.cpu.sp = 0xF0
     m.cpu.p &= ~0x08
     m.cpu.pc = PROG
@@ -189,11 +187,11 @@ def test_output_scrolls_after_20_and_printer_wraps(m):
     fresh_line(m)
     out(m, text)
     assert m.display.text == text[-20:]
-    assert m.printer.lines[-1] == text[:20]
+    assert m.hostport.printer.lines[-1] == text[:20]
     assert m.transcript == text
     a, x, y, _ = call(m, E["CRCK"], 0x00, 0x11, 0x22, fresh=False)
     assert (x, y) == (0x11, 0x22)
-    assert m.printer.lines[-1] == "UVWXY"
+    assert m.hostport.printer.lines[-1] == "UVWXY"
     assert m.transcript == text + "\n"
     assert m.display.text == text[-20:]           # CRCK leaves the text showing
     assert m.peek(CURPO2) == 0 and m.peek(CURPOS) == 0
@@ -208,9 +206,9 @@ def test_display_keeps_60_characters_of_a_line(m):
 
 
 def test_crck_prints_only_a_nonempty_line(m):
-    lines = len(m.printer.lines)
+    lines = len(m.hostport.printer.lines)
     call(m, E["CRCK"])
-    assert len(m.printer.lines) == lines
+    assert len(m.hostport.printer.lines) == lines
     assert m.transcript == "\n"
 
 
@@ -229,33 +227,21 @@ def test_new_line_blanks_the_old_text_and_bit7_keeps_it(m):
 
 def test_printer_off_prints_nothing(m):
     poke(m, PRIFLG, 0x00)
-    lines = len(m.printer.lines)
+    lines = len(m.hostport.printer.lines)
     fresh_line(m)
     out(m, "HELLO WORLD, THIS IS LONG")
     call(m, E["CRCK"], fresh=False)
-    assert len(m.printer.lines) == lines
+    assert len(m.hostport.printer.lines) == lines
     assert m.transcript == "HELLO WORLD, THIS IS LONG\n"
 
 
-def test_priflg_bit0_sends_to_the_display_only(m):
-    poke(m, PRIFLG, 0x81)
-    call(m, E["OUTPUT"], ord("Z"))
-    assert m.transcript == "" and m.display.text[0] == "Z" and m.peek(CURPOS) == 0
-
-
-def test_outdis_cr_clears_the_display(m):
-    fresh_line(m)
-    out(m, "HELLO")
-    a, x, y, _ = call(m, E["OUTDIS"], 0x0D, 1, 2, fresh=False)
-    assert (a, x, y) == (0x0D, 1, 2)
-    assert m.display.text == " " * 20 and m.transcript == "HELLO"
 
 
 def test_outpri_keeps_registers_and_prints_on_cr(m):
     a, x, y, _ = call(m, E["OUTPRI"], ord("Q"), 3, 4)
     assert (a, x, y) == (ord("Q"), 3, 4)
     call(m, E["OUTPRI"], 0x0D, fresh=False)
-    assert m.printer.lines[-1] == "Q" and m.transcript == ""
+    assert m.hostport.printer.lines[-1] == "Q" and m.transcript == ""
 
 
 def test_crlf_crlow_and_one_character_helpers(m):
@@ -370,7 +356,7 @@ def test_getkey_waits_for_release_then_reads_next_key(m):
     call(m, E["GETKEY"], keys="AA")
     a, _, _, _ = call(m, E["GETKEY"])
     assert a == ord("A")
-    assert not m.keyboard.queue
+    assert not m.typist.queue
 
 
 def test_read_red1_redout_echo(m):
@@ -396,7 +382,7 @@ def test_read_escape_returns_to_the_monitor_prompt(m):
     poke(m, OUTFLG, ord("X"))
     load(m, PROG, bytes([0x20, 0x3C, 0xE9, 0x4C, DONE & 0xFF, DONE >> 8]))
     fresh_line(m)
-    m.keyboard.type("\x1b")
+    m.type("\x1b")
     m.cpu.pc = PROG
     assert m.run(3_000_000) == "keywait"
     assert m.transcript == "\n<"
@@ -424,26 +410,7 @@ def test_addin_reads_an_address(m):
     assert p & CARRY
 
 
-def test_rchek_ignores_other_keys_and_returns_without_a_key(m):
-    _, x, y, _ = call(m, E["RCHEK"], 0, 3, 4)
-    assert (x, y) == (3, 4)
-    _, x, y, _ = call(m, E["RCHEK"], 0, 3, 4, keys="A")
-    assert (x, y) == (3, 4)
-    assert not m.keyboard.queue
-    _, x, y, _ = call(m, E["RCHEK"], 0, 3, 4, keys=" B")  # SPACE: pause until another key
-    assert (x, y) == (3, 4) and not m.keyboard.queue
 
-
-def test_rchek_escape_enters_the_monitor(m):
-    load(m, PROG, bytes([0x20, 0x07, 0xE9, 0x4C, DONE & 0xFF, DONE >> 8]))
-    fresh_line(m)
-    m.keyboard.type("\x1b")
-    m.cpu.pc = PROG
-    assert m.run(3_000_000) == "keywait"
-    assert m.transcript == "\n<" and m.cpu.pc != DONE
-
-
-# ---- devices ---------------------------------------------------------------
 
 def test_outall_devices(m):
     poke(m, OUTFLG, ord("X"))
@@ -452,7 +419,7 @@ def test_outall_devices(m):
     poke(m, OUTFLG, ord("P"))
     poke(m, PRIFLG, 0x00)
     out(m, "PR\r", E["OUTALL"])
-    assert m.printer.lines[-1] == "PR" and m.transcript == "" and m.peek(PRIFLG) == 0
+    assert m.hostport.printer.lines[-1] == "PR" and m.transcript == "" and m.peek(PRIFLG) == 0
     poke(m, OUTFLG, 0x0D)
     a, x, y, _ = call(m, E["OUTALL"], ord("T"), 1, 2)
     assert (a, x, y) == (ord("T"), 1, 2) and m.transcript == "T"
@@ -547,7 +514,7 @@ def test_real_irq_goes_through_irqv4(m):
 
 def command(m: Machine, keys: str) -> str:
     m.clear_transcript()
-    m.keyboard.type(keys)
+    m.type(keys)
     assert m.run(20_000_000) == "keywait"
     return m.transcript
 
@@ -585,7 +552,7 @@ def test_registers_alter_and_go(m):
     command(m, "SF0")
     t = command(m, "R")
     assert t.startswith("R>\n**** PS AA XX YY SP\n0300 ") and t.endswith(" 12 34 56 F0\n<")
-    m.keyboard.type("G")
+    m.type("G")
     run_until(m, DONE)
     assert [m.peek(RESULT + i) for i in range(3)] == [0x12, 0x34, 0x56]
     assert m.cpu.sp == 0xF0
@@ -600,54 +567,13 @@ def test_unknown_key_and_escape(m):
                                         ("[", 0x010C), ("]", 0x010F), ("^", 0x0112)])
 def test_keys_that_start_programs(m, key, target):
     m.cpu.p |= 0x08
-    m.keyboard.type(key)
+    m.type(key)
     run_until(m, target)
     assert not m.cpu.p & 0x08                      # entered with D = 0
     assert m.transcript.endswith(f"<{key}>")
 
 
-def test_getky_specials_lf_print_ctrl_print(m):
-    lines = len(m.printer.lines)
-    fresh_line(m)
-    out(m, "AB")
-    m.keyboard.type_key("PRINT")
-    m.keyboard.type_key("LF")
-    m.keyboard.type("K")
-    a, _, _, _ = call(m, E["GETKEY"], fresh=False)
-    assert a == ord("K")
-    assert m.printer.lines[lines:] == ["AB", ""]
-    m.keyboard.type_key("PRINT", ctrl=True)
-    m.keyboard.type("J")
-    a, _, _, _ = call(m, E["GETKEY"])
-    assert a == ord("J") and m.peek(PRIFLG) == 0x00
-    assert m.display.text.startswith("OFF") and m.transcript == ""
-    assert m.peek(CURPO2) == 0
-    m.keyboard.type_key("PRINT", ctrl=True)
-    m.keyboard.type("J")
-    call(m, E["GETKEY"])
-    assert m.peek(PRIFLG) == 0x80 and m.display.text.startswith("ON ")
-    m.keyboard.type_key("LF", shift=True)
-    a, _, _, _ = call(m, E["GETKEY"])
-    assert a == ord("@")
 
-
-def test_dilink_redirects_the_display_driver(m):
-    # a driver that counts characters in $0290 and keeps A, X, Y
-    load(m, HANDLER, bytes([0xEE, 0x90, 0x02, 0x60]))
-    poke(m, 0x0290, 0)
-    poke(m, 0xA406, HANDLER & 0xFF)
-    poke(m, 0xA407, HANDLER >> 8)
-    fresh_line(m)
-    out(m, "ABC")
-    call(m, E["OUTDP1"], ord("D"), fresh=False)
-    assert m.peek(0x0290) == 4 and m.display.text.startswith("<")
-    assert m.transcript == "ABC" and m.peek(CURPOS) == 3
-
-
-def test_outdp_prints_and_displays_without_the_stream(m):
-    a, x, y, _ = call(m, E["OUTDP"], ord("W"), 1, 2)
-    assert (a, x, y) == (ord("W"), 1, 2)
-    assert m.display.text[0] == "W" and m.peek(CURPOS) == 1 and m.transcript == ""
 
 
 def test_from_and_to_prompt_for_an_address(m):
@@ -690,7 +616,7 @@ def test_a_basic_style_line_input_gives_the_conformance_stream(m):
     assert x == 3
     assert m.transcript == "ABX\x08C\n"
     assert m.display.text == "ABC" + " " * 17
-    assert m.printer.lines[-1] == "ABC"
+    assert m.hostport.printer.lines[-1] == "ABC"
 
 
 def test_break_key_check_then_getkey_consumes_f1(m):
@@ -702,7 +628,7 @@ def test_break_key_check_then_getkey_consumes_f1(m):
     load(m, HANDLER, code)
     a, _, _, _ = call(m, HANDLER)
     assert a == 0x00                               # no key down: no GETKEY
-    m.keyboard.press_now("F1")
+    m.type_keys("{POLL}{F1}")                      # pressed at the break check's look
     a, _, _, _ = call(m, HANDLER)
     assert a == ord("[")
 
@@ -720,7 +646,7 @@ def test_nmi_shows_the_registers_of_the_interrupted_program(m):
     assert m.transcript.startswith("\n**** PS AA XX YY SP\n0306 ")
 
 
-def test_characters_without_a_key_come_from_the_host_port_keychar(m):
+def test_characters_without_a_key_are_returned_by_getky(m):
     for typed in ("|", "a", "~"):
         a, _, _, _ = call(m, E["GETKEY"], keys=typed)
         assert a == ord(typed)

@@ -1,15 +1,19 @@
-"""The keyboard: the matrix, chords for each character, and the idle-poll/hold typing model."""
+"""The keyboard: the matrix, the chords that type each character, and the typists that
+press the keys (scripted exactly at the firmware's key waits, or as a person does)."""
 import pytest
-from chip_rigs import FakeCpu
-from machine_rigs import EMPTY_BASIC, KEY_ECHO, assemble_monitor
+from rigs import KEY_ECHO, FakeCpu, assemble_monitor
 
-from aim65.devices.keyboard import CTRL, F1, HOLD_CYCLES, LSHIFT, MATRIX, RETURN, Keyboard, chord_for
-from aim65.machine import Machine
+from aim65.config import MachineConfig
 from aim65.core.scheduler import Scheduler
+from aim65.devices.keyboard import CTRL, F1, MATRIX, RETURN, Keyboard, chord_for, decode, shifted
+from aim65.machine import Machine
+from aim65.keynotation import Key
+from aim65.typist import HOLD_LIMIT, HUMAN_HOLD, HumanTypist
 
 
 class FakeRiot:
     """Port A levels set by the test; port B read through the keyboard."""
+
     def __init__(self):
         self.columns = 0xFF
         self.source = None
@@ -21,13 +25,13 @@ class FakeRiot:
         self.source = fn
 
 
-def keyboard():
+def matrix():
     sched = Scheduler()
     sched.cpu = FakeCpu()
     kb = Keyboard(sched)
     riot = FakeRiot()
     kb.attach(riot)
-    return kb, riot, sched
+    return kb, riot
 
 
 def rows(kb, riot, columns):
@@ -36,15 +40,29 @@ def rows(kb, riot, columns):
 
 
 @pytest.mark.parametrize("ch,chord", [
-    ("A", ("A", False, False)), ("a", ("A", False, False)), ("\n", (RETURN, False, False)),
+    ("A", ("A", False, False)), ("\n", (RETURN, False, False)),
     ("!", ("1", True, False)), ("<", (",", True, False)), ("=", ("-", True, False)),
     ("*", (":", True, False)), ("+", (";", True, False)), ("?", ("/", True, False)),
     ("[", (F1, False, False)), ("\x7f", ("DEL", False, False)), ("\x1b", ("ESC", False, False)),
     ("\x0f", ("O", False, True)), ("@", ("LF", True, False)), (" ", ("SPACE", False, False)),
-    ('"', ("2", True, False)),
+    ('"', ("2", True, False)), ("\x0b", ("ESC", True, False)),
 ])
 def test_chords(ch, chord):
     assert chord_for(ch) == chord
+
+
+@pytest.mark.parametrize("ch", ["a", "|", "~", "{"])
+def test_characters_the_keyboard_cannot_make_have_no_chord(ch):
+    assert chord_for(ch) is None
+
+
+def test_shift_and_ctrl_rules_of_the_monitor():
+    assert shifted(ord("1")) == ord("!") and shifted(ord(";")) == ord("+")
+    assert shifted(ord(",")) == ord("<") and shifted(ord("/")) == ord("?")
+    assert shifted(ord("0")) == ord("0") and shifted(ord("A")) == ord("A")   # letters: bit 6 set
+    assert shifted(0x1B) == 0x0B and shifted(0x60) == 0x40                 # ESC, LF
+    assert decode("A", ctrl=True) == 0x01 and decode(F1, ctrl=True) == 0x1B
+    assert decode("DEL", ctrl=True) == 0x3F and decode("LF", ctrl=True) == 0x20
 
 
 def test_matrix_positions_from_the_reference():
@@ -54,73 +72,107 @@ def test_matrix_positions_from_the_reference():
     assert MATRIX[CTRL] == (4, 0)
 
 
-def test_idle_poll_presses_the_next_key_and_the_matrix_reads_it():
-    kb, riot, sched = keyboard()
-    kb.type("A")
-    assert rows(kb, riot, 0x00) == 0xFF ^ (1 << 6)    # pressed at the idle poll
-    assert rows(kb, riot, 0xFF ^ (1 << 1)) == 0xFF ^ (1 << 6)   # column PA1 alone
-    assert rows(kb, riot, 0xFF ^ (1 << 2)) == 0xFF              # another column: nothing
+def test_a_key_pulls_its_row_low_only_while_its_column_is_driven_low():
+    kb, riot = matrix()
+    kb.press("A")                              # PA1, PB6
+    assert rows(kb, riot, 0xFF) == 0xFF
+    assert rows(kb, riot, 0xFD) == 0xBF
+    assert rows(kb, riot, 0xFE) == 0xFF
+    assert rows(kb, riot, 0x00) == 0xBF        # several columns: the AND
+    kb.release()
+    assert rows(kb, riot, 0x00) == 0xFF
 
 
-def test_shifted_key_holds_shift_too():
-    kb, riot, sched = keyboard()
-    kb.type("!")
-    rows(kb, riot, 0x00)
-    col, row = MATRIX[LSHIFT]
-    assert rows(kb, riot, 0xFF ^ (1 << col)) == 0xFF ^ (1 << row)
+def test_modifiers_are_keys_of_row_pb0():
+    kb, riot = matrix()
+    kb.press("1", shift=True)                  # 1 = PA4/PB7, LSHIFT = PA5/PB0
+    assert rows(kb, riot, 0xEF) == 0x7F
+    assert rows(kb, riot, 0xDF) == 0xFE
+    assert rows(kb, riot, 0x8F) == 0x7E        # PA4-PA6 together: the modifier check
 
 
-def test_hold_then_release_then_next_key_at_a_later_idle_poll():
-    kb, riot, sched = keyboard()
-    kb.type("AB")
-    rows(kb, riot, 0x00)
-    sched.cpu.processorCycles = HOLD_CYCLES - 1
-    assert rows(kb, riot, 0x00) != 0xFF                 # still held
-    sched.cpu.processorCycles = HOLD_CYCLES
-    assert rows(kb, riot, 0x00) == 0xFF                 # the release is seen
-    assert rows(kb, riot, 0x00) == 0xFF ^ (1 << 4)      # B (PA0, PB4) goes down now
-    assert not kb.queue
+def echo_machine():
+    return Machine(MachineConfig().with_rom("Z23+Z22", assemble_monitor(KEY_ECHO)))
 
 
-def test_a_key_goes_down_only_when_all_columns_are_strobed():
-    kb, riot, sched = keyboard()
-    kb.type("A")
-    assert rows(kb, riot, 0x7F) == 0xFF                 # the break check: no idle poll
-    assert kb.queue
+def test_the_script_typist_types_at_each_key_wait_of_a_column_scan():
+    m = echo_machine()
+    assert m.run(100_000) == "keywait"
+    m.type("AB1\n")
+    assert m.run(5_000_000) == "keywait"
+    assert m.transcript == "AB1\n"
 
 
-def test_empty_queue_at_an_idle_poll_stops_the_run():
-    kb, riot, sched = keyboard()
-    rows(kb, riot, 0x00)
-    assert sched.stop_reason == "keywait"
-    assert kb.waiting
+def test_a_key_the_matrix_cannot_make_goes_down_as_a_stand_in_and_getky_returns_it():
+    m = echo_machine()
+    m.type("a|")
+    assert m.run(5_000_000) == "keywait"
+    assert m.transcript == "a|"
 
 
-def test_press_now_is_immediate():
-    kb, riot, sched = keyboard()
-    kb.press_now(F1)
-    assert rows(kb, riot, 0x7F) == 0x7F                 # PA7 low: F1 pulls PB7 low
+def test_the_display_stream_writes_a_rubout_as_one_backspace():
+    code = KEY_ECHO.replace("echo:\n", "    lda #$41\n    jsr OUTDIS\n    jsr PSLS\n    lda #$c2\n"
+                            "    jsr OUTDIS\n    lda #$8d\n    jsr OUTDIS\necho:\n", 1)
+    m = Machine(MachineConfig().with_rom("Z23+Z22", assemble_monitor(code)))
+    assert m.run(100_000) == "keywait"
+    assert m.transcript == "A\bB\n"              # bit 7 cleared, $8D a newline, PSLS's blank left out
+    assert m.stream.raw == bytearray(b"A\x08\xc2\x8d")
 
 
-def test_typing_through_the_machine_sees_every_key_once():
-    m = Machine(basic_rom=EMPTY_BASIC, monitor_rom=assemble_monitor(KEY_ECHO))
-    m.run(100_000)
-    m.keyboard.type("HELLO WORLD")
-    assert m.run(10_000_000) == "keywait"
-    assert m.transcript == "*" * 11
+def test_display_lines_are_noted_at_each_key():
+    m = echo_machine()
+    m.type_keys("X{SPACE}")
+    assert m.run(5_000_000) == "keywait"
+    assert [line[23:] for line in m.typist.lines] == ["X", "{SPACE}"]
 
 
-KEYCHAR_ECHO = KEY_ECHO.replace("    lda #$2a\n", "    lda $a7f5\n    bne +\n    lda #$2a\n*\n")
+# BASIC's break check: PA7 alone driven low, the rows read, F1 = PB7 low
+BREAK_POLL = """
+    ldx #$ff
+    txs
+    lda #$ff
+    sta DDRA2
+poll:
+    lda #$7f
+    sta DRA2
+    lda DRB2
+    bmi poll
+    inc $10
+    jmp poll
+"""
 
 
-def test_characters_without_keys_come_through_keychar():
-    from aim65.devices.keyboard import SPACE, extended_code
-    assert chord_for("|") == (SPACE, False, False) and extended_code("|") == ord("|")
-    assert chord_for("p") == ("P", False, False) and extended_code("p") == ord("p")
-    assert extended_code("P") == 0 and extended_code("\n") == 0 and extended_code("?") == 0
-    m = Machine(basic_rom=EMPTY_BASIC, monitor_rom=assemble_monitor(KEYCHAR_ECHO))
-    m.run(100_000)
-    m.keyboard.type("p|A")
-    assert m.run(10_000_000) == "keywait"
-    assert m.transcript == "p|*"
-    assert m.peek(0xA7F5) == 0
+def test_a_key_nothing_decodes_comes_up_after_the_hold_limit():
+    endless = BREAK_POLL.replace("bmi poll", "jmp poll")
+    m = Machine(MachineConfig().with_rom("Z23+Z22", assemble_monitor(endless)))
+    m.run(1000)
+    m.typist.press(Key("A"), HOLD_LIMIT)
+    start = m.cycles
+    m.run(HOLD_LIMIT - 100)
+    assert m.keyboard.pressed
+    m.run(200)
+    assert not m.keyboard.pressed and m.cycles - start >= HOLD_LIMIT
+
+
+def test_a_person_holds_a_key_long_enough_for_a_program_that_polls_the_matrix():
+    m = Machine(MachineConfig().with_rom("Z23+Z22", assemble_monitor(BREAK_POLL)))
+    typist = HumanTypist(m)
+    m.use_typist(typist)
+    m.run(10_000)
+    m.type("[")                                  # F1, pressed while the program runs
+    m.run(200_000)
+    assert m.peek(0x10) > 0                      # the loop saw the key
+    assert not m.keyboard.pressed                # and it came up again
+    assert HUMAN_HOLD >= 20_000
+
+
+def test_a_person_types_in_order_even_while_the_firmware_is_busy():
+    m = echo_machine()
+    typist = HumanTypist(m)
+    m.use_typist(typist)
+    assert m.run(100_000) == "keywait"
+    m.type("PRINT [X]\n")
+    for _ in range(200):
+        if m.run(2_000_000) == "keywait" and not typist.queue:
+            break
+    assert m.transcript == "PRINT [X]\n"

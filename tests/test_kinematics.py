@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from command_rigs import run_subcommand
+from rigs import run_subcommand
 
 from peripherals.kinematics import (
     BASE_JOINTS, PLATFORM_JOINTS, ForwardKinematicsError, euler_angles, euler_matrix,

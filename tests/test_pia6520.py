@@ -1,6 +1,6 @@
 """The 6520 PIA model: DDR select, ports, control lines, flags, IRQA/IRQB."""
 import pytest
-from chip_rigs import chip_rig
+from rigs import chip_rig
 
 from aim65.devices.pia6520 import PIA6520
 

@@ -9,7 +9,7 @@ from printer_rigs import (FONT, RESULT, RESULT_DONE, RESULT_DOWN, codes_job, fee
 from aim65.devices.printer_font import UNRECOGNISED, Font, FontFinder, glyph_char, printed_char
 from aim65.devices.printer_head import START_DELAY_US, STROBE_US
 from aim65.devices.printer_paper import DOT_ROWS, Paper, PaperLine
-from aim65.scheduler import NEVER
+from aim65.core.scheduler import NEVER
 
 RUN_LIMIT = 20_000_000
 TIMER_RUN = 1 + 255 * 1024 + 1          # a RIOT /1024 run of $FF, write to flag (riot6532.py)

@@ -1,6 +1,6 @@
 """The 6532 RIOT model: RAM, ports, interval timer, PA7 edge detect, IRQ line."""
 import pytest
-from chip_rigs import at, chip_rig
+from rigs import at, chip_rig
 
 from aim65.devices.riot6532 import RIOT6532
 

@@ -3,7 +3,7 @@ import argparse
 import types
 
 import pytest
-from robot_rig import ORB, Rig
+from rigs import ORB, RobotRig
 
 from aim65.machine import Machine
 from peripherals import robot as robot_module
@@ -20,7 +20,7 @@ def first_complete_cycle(rig, step):
 
 @pytest.mark.parametrize("pps,pulses", [(DEFAULT_PPS, 37), (2.0, 11), (25.0, 300)])
 def test_a_move_of_n_pulses_takes_n_over_pps_seconds(pps, pulses):
-    rig = Rig(pps=pps)
+    rig = RobotRig(pps=pps)
     rig.load(2, pulses)
     start = rig.now
     turn = CLOCK_HZ / pps
@@ -30,7 +30,7 @@ def test_a_move_of_n_pulses_takes_n_over_pps_seconds(pps, pulses):
 
 
 def test_six_legs_move_at_once_and_the_slowest_decides():
-    rig = Rig(lengths_in=[20.5] * 6)
+    rig = RobotRig(lengths_in=[20.5] * 6)
     targets = [150, 170, 160, 100, 200, 161]
     for k, n in enumerate(targets):
         rig.load(k, n)
@@ -44,7 +44,7 @@ def test_six_legs_move_at_once_and_the_slowest_decides():
 
 
 def test_pb4_read_catches_up_without_any_event_having_run():
-    rig = Rig()
+    rig = RobotRig()
     rig.load(0, 8)
     rig.cpu.processorCycles += 7 * 250_000          # time passes, no event is run
     assert not rig.movement_complete()
@@ -54,7 +54,7 @@ def test_pb4_read_catches_up_without_any_event_having_run():
 
 
 def test_lengths_are_a_function_of_time_between_pulses():
-    rig = Rig()
+    rig = RobotRig()
     rig.load(4, 32)                                  # one inch
     start = rig.now
     rig.cpu.processorCycles = start + 2_000_000      # 8 turns: a quarter inch
@@ -65,7 +65,7 @@ def test_lengths_are_a_function_of_time_between_pulses():
 
 
 def test_one_pending_event_per_moving_leg_and_none_when_idle():
-    rig = Rig(trace=True)
+    rig = RobotRig(trace=True)
     starts = []
     for k in range(3):
         rig.load(k, 5 + k)
@@ -78,7 +78,7 @@ def test_one_pending_event_per_moving_leg_and_none_when_idle():
 
 
 def test_trace_logs_writes_loads_and_leg_start_stop_with_cycles():
-    rig = Rig(trace=True)
+    rig = RobotRig(trace=True)
     rig.load(1, 3)
     rig.advance(4 * 250_000)
     lines = rig.trace.getvalue().splitlines()
@@ -91,7 +91,7 @@ def test_trace_logs_writes_loads_and_leg_start_stop_with_cycles():
 
 
 def test_status_line_shows_each_leg():
-    rig = Rig()
+    rig = RobotRig()
     rig.load(5, 2)
     line = rig.robot.status_line()
     assert line.startswith("PB4=0 ")
@@ -99,7 +99,7 @@ def test_status_line_shows_each_leg():
 
 
 def test_polling_pb4_needs_no_catch_up_between_events(monkeypatch):
-    rig = Rig()
+    rig = RobotRig()
     for k in range(6):
         rig.load(k, 300)
     calls = []
@@ -140,7 +140,7 @@ def test_on_the_machine_a_6502_poll_loop_sees_pb4_rise_on_time():
 def test_command_line_options_and_from_args():
     parser = argparse.ArgumentParser()
     robot_module.add_arguments(parser)
-    rig = Rig()
+    rig = RobotRig()
     machine = types.SimpleNamespace(user_via=rig.via, scheduler=rig.scheduler)
     args = parser.parse_args([])
     assert args.pps == DEFAULT_PPS and args.legs_init == [15.5] * 6

@@ -1,6 +1,6 @@
 """The 6522 VIA model: registers, ports, timers, shift register, handshakes, IRQ line."""
 import pytest
-from chip_rigs import at, chip_rig
+from rigs import at, chip_rig
 
 from aim65.devices.via6522 import VIA6522
 

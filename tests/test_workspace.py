@@ -3,7 +3,7 @@ import json
 
 import numpy as np
 import pytest
-from command_rigs import run_subcommand
+from rigs import run_subcommand
 
 from thesis import workspace as ws
 

@@ -13,7 +13,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from peripherals import kinematics, listing_model
+from peripherals import kinematics
+from thesis import listing_model
 
 FAST_PPS = 100_000.0        # turns per second: the WAIT loop ends within a few ms of emulated time
 BOUNDARY_IN = 1e-5           # a reference length this close to a count boundary may round either way

@@ -15,6 +15,7 @@ class Printer:
         self.lines: list[str] = []
         self._line: list[str] = []
         self._file = None
+        self.listeners: list = []          # callback(line, text) for each line printed
         if path:
             self.open(path)
 
@@ -40,6 +41,8 @@ class Printer:
         line = "".join(self._line)
         self._line = []
         self.lines.append(line)
+        for listener in self.listeners:
+            listener(None, line)
         if self._file is not None:
             self._file.write(line + "\n")
             self._file.flush()

@@ -80,16 +80,6 @@ def run_keys(machine, keys: str, max_cycles: int | None = None, program: str | N
     return machine.run(_budget(machine, max_cycles))
 
 
-def run_case(keys: str, config=None, max_cycles: int = 2_000_000_000) -> tuple[str, str]:
-    """One BASIC conformance case on a fresh machine: (transcript from BASIC's cold start, reason)."""
-    from aim65.machine import Machine
-    machine = Machine(config)
-    machine.set_stop_on_open_bus(True)
-    boot(machine, enter_basic=True)
-    reason = run_keys(machine, keys, max_cycles=max_cycles)
-    return machine.transcript, reason
-
-
 def end_label(reason: str) -> str:
     """How the display section writes the end of a run."""
     if reason == "keywait":
@@ -101,7 +91,8 @@ def end_label(reason: str) -> str:
 
 def monitor_sections(machine, reason: str) -> str:
     """The three sections of a monitor transcript (conformance-monitor README)."""
-    printed = "".join(line.rstrip(" ") + "\n" for line in machine.printer.lines)
+    printed = machine.printer.text() or "".join(line.rstrip(" ") + "\n"
+                                                for line in machine.hostport.printer.lines)
     display = "".join(line + "\n" for line in machine.typist.lines)
     display += f"|{machine.display.transcript_text}| {end_label(reason)}\n"
     return f"{machine.transcript}\n=== printer ===\n{printed}=== display ===\n{display}"
