@@ -1,7 +1,8 @@
 """A test ROM that prints the way the monitor reference (B4) says the firmware does, and its font.
 
 The ROM runs a list of jobs from RAM at JOBS, then writes RESULT and waits for a key
-(at the monitor's key-wait entry GETKY, $EC43: the run stops with "keywait"). A job is a kind byte and its data:
+(at the monitor's key-wait entry GETKY, $EC43: the run stops with "keywait").
+A job is a kind byte and its data:
   KIND_TEXT: 20 character codes, printed with the test font (glyph of bits 0-5);
   KIND_FEED: nothing (a paper feed: the line cycle with no pattern);
   KIND_RAW:  90 pairs (port A, port B bits 0-1), the elements to fire at each dot;
