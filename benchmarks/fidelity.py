@@ -15,7 +15,8 @@ import time
 import numpy as np
 
 from thesis.fidelity import FAST_PPS, compare, special_poses, vertical_pose_for, workspace_poses
-from thesis.session import LEG_NAMES, ThesisRun
+from peripherals.kinematics import LEG_NAMES
+from thesis.session import ThesisRun
 from peripherals import kinematics
 
 DEMOS = [

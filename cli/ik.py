@@ -7,35 +7,11 @@ controller register would get: INT(32 x L) - 496.
 from __future__ import annotations
 
 import json
-import math
 import sys
 
-from peripherals.kinematics import LEG_NAMES, feasible_lengths, leg_counts, leg_lengths
+from peripherals.kinematics import (LEG_NAMES, POSE_NAMES, PoseError, feasible_lengths, leg_counts,
+                                    leg_lengths, parse_pose)
 from peripherals.leg import MAX_LENGTH_IN, MIN_LENGTH_IN
-
-POSE_NAMES = ("X0", "Y0", "Z0", "alpha", "beta", "gamma")
-
-
-class BadInput(ValueError):
-    pass
-
-
-def parse_pose(values: list[str]) -> list[float]:
-    if len(values) == 1 and "," in values[0]:
-        values = values[0].split(",")
-    if len(values) != 6:
-        raise BadInput(f"need 6 numbers X0 Y0 Z0 ALPHA BETA GAMMA, got {len(values)}")
-    pose = []
-    for name, text in zip(POSE_NAMES, values):
-        try:
-            value = float(text)
-        except ValueError:
-            raise BadInput(f"{name}: not a number: {text!r}") from None
-        if not math.isfinite(value):
-            raise BadInput(f"{name}: not a finite number: {text!r}")
-        pose.append(value)
-    return pose
-
 
 def solve(pose: list[float]) -> dict:
     lengths = leg_lengths(pose)
@@ -64,7 +40,7 @@ def format_text(result: dict) -> str:
 def run(args) -> int:
     try:
         pose = parse_pose(args.pose)
-    except BadInput as error:
+    except PoseError as error:
         print(f"aim65 ik: {error}", file=sys.stderr)
         return 2
     result = solve(pose)

@@ -11,7 +11,7 @@ import os
 from pathlib import Path
 
 from aim65.config import MAX_RAM_KIB, ConfigError, MachineConfig, socket_address
-from peripherals.kinematics import leg_lengths
+from peripherals.kinematics import PoseError, leg_lengths, parse_pose
 from peripherals.leg import MAX_LENGTH_IN, MIN_LENGTH_IN
 from peripherals.robot import CLOCK_HZ, DEFAULT_LENGTH_IN, DEFAULT_PPS, LEGS, RobotOptions, cycles_per_turn
 
@@ -76,11 +76,9 @@ def leg_lengths_option(text: str):
     if text.lower().startswith("pose="):
         # the legs of a pose (Table III-1 geometry), e.g. pose=0,0,20,0,0,0
         try:
-            pose = [float(p) for p in text[5:].split(",")]
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"--legs-init: bad pose {text[5:]!r}") from None
-        if len(pose) != 6:
-            raise argparse.ArgumentTypeError("--legs-init: pose=X0,Y0,Z0,A,B,G needs 6 numbers")
+            pose = parse_pose(text[5:])
+        except PoseError as exc:
+            raise argparse.ArgumentTypeError(f"--legs-init: {exc}") from None
         text = ",".join(repr(float(x)) for x in leg_lengths(pose))
     values = _six(text, float, "--legs-init")
     if values is None:

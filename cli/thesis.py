@@ -21,7 +21,7 @@ from cli.session import read_keys
 
 
 def _pose(text: str):
-    from thesis.session import PoseError, parse_pose
+    from peripherals.kinematics import PoseError, parse_pose
     try:
         return parse_pose(text)
     except PoseError as exc:
@@ -65,7 +65,8 @@ def _prompt(machine) -> str:
 
 
 def run(args) -> int:
-    from thesis.session import PROMPT, PoseError, ThesisRun, parse_pose
+    from peripherals.kinematics import PoseError, parse_pose
+    from thesis.session import PROMPT, ThesisRun
 
     if getattr(args, "no_robot", False):
         raise UsageError("aim65 thesis needs the robot (drop --no-robot)")

@@ -16,9 +16,34 @@ from __future__ import annotations
 
 import numpy as np
 
-from peripherals.leg import MAX_LENGTH_IN, MIN_LENGTH_IN, TURNS_PER_INCH
+from peripherals.leg import MAX_LENGTH_IN, MIN_LENGTH_IN, length_counts
 
 LEG_NAMES = ("Fc", "Eb", "Da", "Cf", "Be", "Ad")
+POSE_NAMES = ("X0", "Y0", "Z0", "alpha", "beta", "gamma")
+
+
+class PoseError(ValueError):
+    """Text that is not a pose: six finite numbers X0,Y0,Z0,A,B,G (inches, degrees)."""
+
+
+def parse_pose(text) -> tuple[float, ...]:
+    """A pose from "X0,Y0,Z0,A,B,G" (commas or spaces) or a list of six strings."""
+    parts = text if isinstance(text, (list, tuple)) else text.replace(",", " ").split()
+    if len(parts) == 1 and "," in parts[0]:
+        parts = parts[0].split(",")
+    parts = [p for p in (str(p).strip() for p in parts) if p]
+    if len(parts) != 6:
+        raise PoseError(f"a pose is six numbers X0,Y0,Z0,A,B,G (inches, degrees), not {' '.join(parts)!r}")
+    values = []
+    for name, part in zip(POSE_NAMES, parts):
+        try:
+            value = float(part)
+        except ValueError:
+            raise PoseError(f"{name}: not a number: {part!r}") from None
+        if not np.isfinite(value):
+            raise PoseError(f"{name}: not a finite number: {part!r}")
+        values.append(value)
+    return tuple(values)
 
 # Table III-1, inches. Base joints (capital letters) in the fixed frame ...
 BASE_JOINTS = np.array([
@@ -39,7 +64,6 @@ PLATFORM_JOINTS = np.array([
     [+1.78, +2.43, 0.0],
 ])
 
-COUNT_OFFSET = round(MIN_LENGTH_IN * TURNS_PER_INCH)       # 496
 MAX_STEP_IN = 2.0          # forward kinematics: largest Newton step in position ...
 MAX_STEP_RAD = 0.3         # ... and in rotation
 
@@ -83,9 +107,7 @@ def leg_lengths(pose, base=BASE_JOINTS, platform=PLATFORM_JOINTS) -> np.ndarray:
     return np.linalg.norm(platform_points(pose, platform) - base, axis=-1)
 
 
-def leg_counts(lengths) -> np.ndarray:
-    """Counter values as the program computes them: INT(32 x L) - 496."""
-    return np.floor(np.asarray(lengths, dtype=float) * TURNS_PER_INCH).astype(int) - COUNT_OFFSET
+leg_counts = length_counts
 
 
 def feasible_lengths(lengths, low=MIN_LENGTH_IN, high=MAX_LENGTH_IN) -> np.ndarray:

@@ -8,10 +8,20 @@ mechanical stop stalls: the leg stays there and the encoder gives no pulses.
 """
 from __future__ import annotations
 
+import numpy as np
+
 TURNS_PER_INCH = 32
 MIN_LENGTH_IN = 15.5
 MAX_LENGTH_IN = 25.5
 STROKE_TURNS = round((MAX_LENGTH_IN - MIN_LENGTH_IN) * TURNS_PER_INCH)    # 320
+COUNT_OFFSET = round(MIN_LENGTH_IN * TURNS_PER_INCH)                       # 496
+
+
+def length_counts(lengths):
+    """The counter value of legs of these lengths, as the program computes it: INT(32 x L) - 496
+    (the encoder holes a leg has passed since the retracted stop). Scalars or arrays."""
+    counts = np.floor(np.asarray(lengths, dtype=float) * TURNS_PER_INCH).astype(int) - COUNT_OFFSET
+    return int(counts) if counts.ndim == 0 else counts
 
 
 class Leg:

@@ -23,14 +23,14 @@ Motor speed: DEFAULT_PPS screw turns (= encoder pulses) per second, --pps.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
+from aim65.devices.via6522 import REGISTER_NAMES
 from peripherals import ls138
 from peripherals.andgate import and_all
 from peripherals.board import ControllerBoard
 from peripherals.inverter import invert
-from peripherals.leg import MIN_LENGTH_IN, TURNS_PER_INCH
+from peripherals.leg import MIN_LENGTH_IN, length_counts
 from peripherals.motor import BACKWARD, FORWARD
 
 CLOCK_HZ = 1_000_000
@@ -39,8 +39,6 @@ DEFAULT_LENGTH_IN = MIN_LENGTH_IN
 LEGS = 6
 PB4 = 0x10
 SELECT_MASK = 0x07
-REGISTER_NAMES = ("ORB", "ORA", "DDRB", "DDRA", "T1C-L", "T1C-H", "T1L-L", "T1L-H",
-                  "T2C-L", "T2C-H", "SR", "ACR", "PCR", "IFR", "IER", "ORA-NH")
 MOTOR_MARK = {FORWARD: "+", BACKWARD: "-"}
 
 
@@ -49,10 +47,6 @@ def cycles_per_turn(pps: float) -> int:
         raise ValueError("--pps must be positive")
     return max(1, round(CLOCK_HZ / pps))
 
-
-def counts_for_length(length_in: float) -> int:
-    """Counter value of a leg of that length: INT(32 x L) - 496, the holes it has passed."""
-    return math.floor((length_in - MIN_LENGTH_IN) * TURNS_PER_INCH + 1e-9)
 
 
 def data_lines(pa: int, pb: int) -> int:
@@ -68,7 +62,7 @@ class Robot:
         self.pps = pps
         self.trace = trace
         lengths_in = list(lengths_in) if lengths_in is not None else [DEFAULT_LENGTH_IN] * LEGS
-        counters = list(counters) if counters is not None else [counts_for_length(x) for x in lengths_in]
+        counters = list(counters) if counters is not None else [length_counts(x) for x in lengths_in]
         registers = list(registers) if registers is not None else list(counters)
         for name, values in (("lengths", lengths_in), ("counters", counters), ("registers", registers)):
             if len(values) != LEGS:

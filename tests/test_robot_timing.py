@@ -5,10 +5,11 @@ import types
 import pytest
 from rigs import ORB, RobotRig
 
+from aim65.config import MachineConfig
 from aim65.machine import Machine
-from peripherals import robot as robot_module
+from peripherals.leg import length_counts
 from peripherals.board import ControllerBoard
-from peripherals.robot import CLOCK_HZ, DEFAULT_PPS, Robot
+from peripherals.robot import CLOCK_HZ, DEFAULT_PPS, RobotOptions
 
 
 def first_complete_cycle(rig, step):
@@ -122,8 +123,8 @@ POLL_PROGRAM = [0xA9, 0xFF, 0x8D, 0x03, 0xA0, 0xA9, 0xEF, 0x8D, 0x02, 0xA0,
 
 def test_on_the_machine_a_6502_poll_loop_sees_pb4_rise_on_time():
     blank = bytes([0xEA]) * 8192                    # no firmware needed for this program
-    machine = Machine(basic_rom=blank, monitor_rom=blank)
-    robot = Robot(machine.user_via, machine.scheduler, pps=40.0)
+    machine = Machine(MachineConfig(peripherals=(RobotOptions(pps=40.0),)).with_rom("Z23+Z22", blank))
+    robot = machine.peripherals["robot"]
     for i, byte in enumerate(POLL_PROGRAM):
         machine.poke(0x200 + i, byte)
     machine.jump(0x200)
@@ -137,23 +138,24 @@ def test_on_the_machine_a_6502_poll_loop_sees_pb4_rise_on_time():
     assert machine.cycles - start >= 500_000
 
 
-def test_command_line_options_and_from_args():
+def test_command_line_options_build_the_robot_of_the_config():
+    from cli.options import add_robot_arguments
     parser = argparse.ArgumentParser()
-    robot_module.add_arguments(parser)
-    rig = RobotRig()
-    machine = types.SimpleNamespace(user_via=rig.via, scheduler=rig.scheduler)
+    add_robot_arguments(parser)
     args = parser.parse_args([])
     assert args.pps == DEFAULT_PPS and args.legs_init == [15.5] * 6
-    assert robot_module.from_args(parser.parse_args(["--no-robot"]), machine) is None
     args = parser.parse_args(["--pps", "8", "--legs-init", "20.5",
                               "--registers-init", "150,160,160,160,160,160"])
-    made = robot_module.from_args(args, machine)
+    rig = RobotRig()
+    options = RobotOptions(pps=args.pps, lengths_in=tuple(args.legs_init),
+                           registers=tuple(args.registers_init))
+    made = options(types.SimpleNamespace(user_via=rig.via, scheduler=rig.scheduler))
     assert made.report()["motors"][0] == "backward"
     assert made.boards[0].next_event_cycle() == 10 * 125_000
     assert parser.parse_args(["--pps", "2000"]).pps == 2000.0           # fast runs for tests
     posed = parser.parse_args(["--legs-init", "pose=0,0,20,0,0,0"]).legs_init
     assert posed == pytest.approx([21.50397, 21.50367, 21.50210, 21.50210, 21.50367, 21.50397], abs=1e-5)
-    assert robot_module.counts_for_length(20.51) == 160 == robot_module.counts_for_length(15.5 + 160 / 32)
+    assert length_counts(20.51) == 160 == length_counts(15.5 + 160 / 32)
     assert parser.parse_args(["--pps", "100000"]).pps == 100_000.0       # fast-forward
     for bad in (["--pps", "0"], ["--pps", "2000000"], ["--legs-init", "30"], ["--legs-init", "1,2"],
                 ["--legs-init", "pose=0,0,40,0,0,0"], ["--legs-init", "pose=1,2"],
@@ -164,14 +166,12 @@ def test_command_line_options_and_from_args():
 
 def test_basic_program_loads_a_leg_and_waits_for_movement_complete():
     """End to end: BASIC's POKEs -> VIA -> demultiplexer -> register; PB4 -> PEEK."""
-    from aim65.frontend.scripted import boot
+    from basic.session import boot_basic, machine_with_basic
 
-    machine = Machine()
-    robot = Robot(machine.user_via, machine.scheduler, pps=10.0)     # 5 pulses: half a second
-    boot(machine, enter_basic=True)
-    machine.keyboard.type("\n\n")
-    assert machine.run(20_000_000) == "keywait"
-    machine.keyboard.type("10 POKE 40963,255:POKE 40962,239:POKE 40960,7\n"
+    machine = machine_with_basic(peripherals=(RobotOptions(pps=10.0),))     # 5 pulses: half a second
+    robot = machine.peripherals["robot"]
+    boot_basic(machine)
+    machine.type("10 POKE 40963,255:POKE 40962,239:POKE 40960,7\n"
                           "15 POKE 40961,5:POKE 40960,2:POKE 40960,7:W=0\n"
                           "20 IF PEEK(40960)=23 THEN 40\n"
                           "30 W=W+1:GOTO 20\n"

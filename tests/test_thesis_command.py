@@ -7,7 +7,8 @@ import sys
 
 import pytest
 
-from thesis.session import PoseError, collapse_repeats, parse_pose
+from peripherals.kinematics import PoseError, parse_pose
+from thesis.session import collapse_repeats
 
 
 def thesis(*args, input_text=None, timeout=600):

@@ -11,9 +11,8 @@ from pathlib import Path
 
 import pytest
 
-from aim65.frontend import scripted
+from basic.session import boot_basic, machine_with_basic
 from basic.tokenizer import BasicError, Program
-from aim65.machine import Machine
 
 REPO = Path(__file__).resolve().parents[1]
 SHARED = Path(os.environ.get("AIM65_SHARED", REPO.parent / "shared"))
@@ -63,9 +62,9 @@ def host_image(source: str) -> bytes:
 
 
 def typed_image(source: str) -> bytes:
-    m = Machine()
-    scripted.boot(m, enter_basic=True)
-    m.keyboard.type("\n\n" + source if source.endswith("\n") else "\n\n" + source + "\n")
+    m = machine_with_basic()
+    boot_basic(m)
+    m.type(source if source.endswith("\n") else source + "\n")
     assert m.run(400_000_000) == "keywait"
     start = m.peek(0x73) | m.peek(0x74) << 8
     end = m.peek(0x75) | m.peek(0x76) << 8

@@ -10,37 +10,20 @@ program printed and what the boards did, next to the thesis's own mathematics
 """
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from peripherals.kinematics import LEG_NAMES, PoseError
+
 PROGRAMS = Path(__file__).resolve().parent / "programs"
 LISTING_FILES = {"printed": "appendix_a.bas", "corrected": "appendix_a_corrected.bas"}
-LEG_NAMES = ("Fc", "Eb", "Da", "Cf", "Be", "Ad")     # K = 0..5 in the DATA order
 PROMPT = "PLATFORM COORDINATE SYSTEM?"
 NEUTRAL_POSE = (0.0, 0.0, 20.0, 0.0, 0.0, 0.0)
 PROGRESS_CYCLES = 250_000          # a quarter of a second of emulated time
 # a pose whose legs all move from 15.5 to 25.5 in at 4 turns/s needs 80 s of motion
 POSE_CYCLES = 400_000_000
-
-
-class PoseError(ValueError):
-    """A --pose that is not six numbers."""
-
-
-def parse_pose(text: str) -> tuple[float, ...]:
-    parts = [p for p in re.split(r"[,\s]+", text.strip()) if p]
-    if len(parts) != 6:
-        raise PoseError(f"a pose is six numbers X0,Y0,Z0,A,B,G (inches, degrees), not {text!r}")
-    try:
-        values = tuple(float(p) for p in parts)
-    except ValueError:
-        raise PoseError(f"a pose is six numbers X0,Y0,Z0,A,B,G (inches, degrees), not {text!r}") from None
-    if not all(np.isfinite(values)):
-        raise PoseError(f"a pose must be finite numbers, not {text!r}")
-    return values
 
 
 def basic_number(v: float) -> str:
