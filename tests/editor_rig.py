@@ -198,6 +198,7 @@ class EditorRig:
         self.tape_in: list[int] = []
         self.tape_closed = 0
         self.rchek_calls = 0
+        self.tty = False                      # the KB/TTY switch (TTYTST)
         self.esc_at_rchek: int | None = None  # ESC pressed at this RCHEK call (1 = first)
         self.mem[INFLG] = self.mem[OUTFLG] = CR
         lo, hi = self.labels["EDIT"], self.labels["MNEENT"]
@@ -512,7 +513,7 @@ class EditorRig:
     def _rchek(self):
         self.rchek_calls += 1
         if self.esc_at_rchek == self.rchek_calls:
-            raise MonitorExit("esc")
+            self.escape()
 
     def _psls(self):
         self.term.rubout()
@@ -528,7 +529,7 @@ class EditorRig:
             self.outall(ord(ch))
 
     def _ttytst(self):
-        self.flag(MPU.ZERO, False)      # the switch is on KB
+        self.flag(MPU.ZERO, self.tty)
 
     def _comin(self):
         raise MonitorExit("comin")

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from editor_rig import BOTLN, CR, END, NOWLN, TEXT, EditorRig
+from editor_rig import BOTLN, CR, END, INFLG, NOWLN, TEXT, EditorRig
 
 REPO = Path(__file__).resolve().parents[1]
 CONFORMANCE = Path(os.environ.get("AIM65_CONFORMANCE_MONITOR")
@@ -193,6 +193,21 @@ def test_r_from_tape_has_no_prompt():
     assert stream(rig) == "=<R>\nIN=T\n\n\n\nEND"
 
 
+@pytest.mark.parametrize("device, tty, shown", [
+    (CR, False, "\n"),        # keyboard: CR to the display only, which clears it
+    (CR, True, "*"),          # teletype
+    (ord("T"), False, ""),    # tape: no prompt
+    (ord("L"), True, ""),     # paper tape: no prompt
+])
+def test_the_prompt_before_a_line(device, tty, shown):
+    rig = EditorRig()
+    rig.tty = tty
+    rig.mem[INFLG] = device
+    rig.call("PROMPT")
+    assert stream(rig) == shown
+    assert rig.term.printed == []
+
+
 def test_a_line_keeps_at_most_60_characters():
     typed = "".join(chr(ord("A") + i % 26) for i in range(65))
     rig = edit("I" + typed + "\n", lines=[], current=0)
@@ -238,7 +253,7 @@ def test_l_with_a_count_to_the_terminal():
     rig = edit("L02\n")
     assert stream(rig) == "=<L>\n/02\nOUT=\nALPHA\nBETA\n\nEND"
     assert rig.current() == 1
-    assert rig.rchek_calls == 2
+    assert rig.rchek_calls == 1         # between the two lines
     assert rig.term.printed == ["=<L>", "/02", "OUT=", "ALPHA", "BETA"]
 
 
@@ -252,7 +267,7 @@ def test_l_stops_at_the_end_on_the_last_line():
     rig = edit("L10\n", current=1)
     assert stream(rig) == "=<L>\n/10\nOUT=\nBETA\nGAMMA\n\nEND"
     assert rig.current() == 2
-    assert rig.rchek_calls == 2
+    assert rig.rchek_calls == 1
 
 
 def test_l_at_the_end_lists_nothing():
@@ -281,8 +296,7 @@ def test_esc_at_rchek_stops_a_listing():
     rig.load_text(ABC)
     rig.esc_at_rchek = 2
     assert rig.enter("EDLOOP") == "esc"
-    assert stream(rig).startswith("=<L>\n/10\nOUT=\nALPHA\n")
-    assert "BETA" not in stream(rig)
+    assert stream(rig) == "=<L>\n/10\nOUT=\nALPHA\nBETA\n "
 
 
 # ---- F and C ---------------------------------------------------------------------------
