@@ -486,8 +486,8 @@ class EditorRig:
         self.text_out("OUT=")
         key = self.echo_key()
         self.mem[OUTFLG] = key
-        if key not in (ord("X"), ord("T"), ord("P"), ord("U"), ord("K")):
-            self.out(CR)
+        if key not in (ord("T"), ord("P"), ord("U"), ord("K")):
+            self.out(CR)                # CRLOW (the terminal and X)
 
     def _gcnt(self):
         first = self.echo_key()

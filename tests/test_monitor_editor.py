@@ -278,7 +278,7 @@ def test_l_at_the_end_lists_nothing():
 
 def test_l_to_the_x_device():
     rig = edit("L03X")
-    assert stream(rig) == "=<L>\n/03\nOUT=X\nEND"
+    assert stream(rig) == "=<L>\n/03\nOUT=X\n\nEND"
     assert rig.current() == 2
     assert rig.term.printed == ["=<L>", "/03", "OUT=X"]
     assert rig.tape_closed == 0
