@@ -153,9 +153,10 @@ class Terminal:
         self.curpos = col - part
         self.prbuf = self.line[part:part + self.curpos] + [0x20] * (20 - self.curpos)
 
-    def cursor_view(self) -> str:
-        view = list(self.shown)
-        if self.curpo2 < 20:
+    def view(self, cursor: bool = False) -> str:
+        """The 20 positions as the transcripts write them (`{XX}` outside $20-$7E)."""
+        view = [ch if " " <= ch <= "~" else f"{{{ord(ch):02X}}}" for ch in self.shown]
+        if cursor and self.curpo2 < 20:
             view[self.curpo2] = "^"
         return "".join(view)
 
@@ -315,7 +316,7 @@ class EditorRig:
 
     # ---- keys ------------------------------------------------------------
     def read_key(self, cursor: bool) -> int:
-        view = self.term.cursor_view() if cursor else "".join(self.term.shown)
+        view = self.term.view(cursor)
         if not self.keys:
             self.key_log.append(f"|{view}| (end)")
             raise OutOfKeys
@@ -486,7 +487,9 @@ class EditorRig:
         self.text_out("OUT=")
         key = self.echo_key()
         self.mem[OUTFLG] = key
-        if key not in (ord("T"), ord("P"), ord("U"), ord("K")):
+        if key == ord("P"):
+            self.term.printer(CR)       # prints the pending line
+        elif key not in (ord("T"), ord("U"), ord("K")):
             self.out(CR)                # CRLOW (the terminal and X)
 
     def _gcnt(self):

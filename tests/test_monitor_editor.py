@@ -51,6 +51,13 @@ def test_unknown_key_and_return():
     assert rig.term.printed == ["=<X>?", "=<>?"]
 
 
+def test_del_is_no_command():
+    rig = edit("{DEL}")
+    assert stream(rig) == "=<\x7f>?\n"
+    assert rig.display_section().splitlines()[-1] == "|=<{7F}>?               | (end)"
+    assert rig.term.printed == ["=<?>?"]        # $7F prints as ?
+
+
 def test_t_goes_to_the_first_line():
     rig = edit("T", current=2)
     assert stream(rig) == "=<T>\nALPHA\n"
@@ -282,6 +289,13 @@ def test_l_to_the_x_device():
     assert rig.current() == 2
     assert rig.term.printed == ["=<L>", "/03", "OUT=X"]
     assert rig.tape_closed == 0
+
+
+def test_l_to_the_printer():
+    rig = edit("L02P")
+    assert stream(rig) == "=<L>\n/02\nOUT=P\nEND"
+    assert rig.term.printed == ["=<L>", "/02", "OUT=P", "ALPHA", "BETA", ""]
+    assert rig.current() == 1
 
 
 def test_l_to_tape_ends_with_an_empty_line_and_closes_the_file():
