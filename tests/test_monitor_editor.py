@@ -6,16 +6,10 @@ transcripts: a command key shows `=<K>`, CRLF clears the display (a newline
 in the stream), a line shown ends with CRCK (also a newline), END follows
 without one and is overwritten by the next `=<`.
 """
-import os
-from pathlib import Path
-
 import pytest
 
 from editor_rig import BOTLN, CR, END, INFLG, NOWLN, TEXT, EditorRig
 
-REPO = Path(__file__).resolve().parents[1]
-CONFORMANCE = Path(os.environ.get("AIM65_CONFORMANCE_MONITOR")
-                   or REPO.parent / "shared" / "conformance-monitor")
 
 ABC = ["ALPHA", "BETA", "GAMMA"]
 
@@ -472,17 +466,17 @@ def test_mread_reads_the_text_in_order():
 # ---- the genuine transcripts, through the rig ---------------------------------------------
 
 @pytest.mark.parametrize("name", ["editor_basic", "editor_find_change"])
-def test_conformance_transcript(name):
-    keys = (CONFORMANCE / f"{name}.keys").read_text()
+def test_conformance_transcript(name, conformance_monitor):
+    keys = (conformance_monitor / f"{name}.keys").read_text()
     rig = EditorRig(keys)
     rig.session()
-    assert rig.transcript() == (CONFORMANCE / f"{name}.out").read_text()
+    assert rig.transcript() == (conformance_monitor / f"{name}.out").read_text()
 
 
-def test_conformance_mem_fail_e_part():
+def test_conformance_mem_fail_e_part(conformance_monitor):
     rig = EditorRig("E\n2000\n")
     rig.session()
-    expected = (CONFORMANCE / "mem_fail.out").read_text()
+    expected = (conformance_monitor / "mem_fail.out").read_text()
     part = "<E>\nEDITOR\nFROM=0200  TO=2000\n MEM FAIL 1000\n<"
     assert part in expected
     assert rig.term.text().endswith(part)
