@@ -12,6 +12,7 @@ compared with it directly.
 from collections import deque
 
 from py65.devices.mpu6502 import MPU
+from py65.disassembler import Disassembler
 
 from aim65.firmware.build import new_monitor_rom
 
@@ -42,9 +43,25 @@ class WatchedMemory(list):
 
     def __setitem__(self, addr, value):
         self.writes.add(addr)
+        self.store(addr, value)
+
+    def store(self, addr, value):
+        """A write that is not the CPU's own (an emulated routine's, or the test's)."""
         if any(lo <= addr <= hi for lo, hi in self.read_only):
             return
         super().__setitem__(addr, value)
+
+
+def py65_line(opcode, operand, at):
+    """The genuine DISASM line for an instruction, derived from py65's disassembler,
+    and the instruction's length."""
+    mpu = MPU()
+    mpu.memory[at:at + 3] = [opcode, *operand]
+    length, text = Disassembler(mpu).instruction_at(at)
+    mnemonic, _, arg = text.partition(" ")
+    if mpu.disassemble[opcode][1] == "acc":
+        arg = ".A"
+    return f" {at:04X} {opcode:02X} {mnemonic} {arg.replace('$', '').upper()}", length
 
 
 def _hex(n, digits):
@@ -91,15 +108,14 @@ class MonitorRig:
 
     def poke(self, addr, values):
         for i, v in enumerate(values):
-            self.mem[addr + i] = v
-        self.mem.writes.clear()
+            list.__setitem__(self.mem, addr + i, v)
 
     def word(self, addr):
         return self.mem[addr] | self.mem[addr + 1] << 8
 
     def set_word(self, addr, value):
-        self.mem[addr] = value & 0xFF
-        self.mem[addr + 1] = value >> 8
+        self.mem.store(addr, value & 0xFF)
+        self.mem.store(addr + 1, value >> 8)
 
     def call(self, label, max_steps=5_000_000):
         """JSR to a label; returns 'rts', 'esc' or 'keys' (waited with no key left)."""
@@ -192,13 +208,13 @@ class MonitorRig:
 
     def _saddr(self):
         addr = (self.word(ADDR) + self.mpu.y) & 0xFFFF
-        self.mem[addr] = self.mpu.a
+        self.mem.store(addr, self.mpu.a)
         self._zero(self.mem[addr] == self.mpu.a)
 
     def _hex(self):
         c = chr(self.mpu.a)
         if c in "0123456789ABCDEF":
-            self.mem[HEXBUF] = int(c, 16)
+            self.mem.store(HEXBUF, int(c, 16))
             self.mpu.a = self.mem[HEXBUF]
             self._carry(False)
         else:
@@ -207,7 +223,7 @@ class MonitorRig:
     def _pack(self):
         c = chr(self.mpu.a)
         if c in "0123456789ABCDEF":
-            self.mem[HEXBUF] = (self.mem[HEXBUF] << 4 | int(c, 16)) & 0xFF
+            self.mem.store(HEXBUF, (self.mem[HEXBUF] << 4 | int(c, 16)) & 0xFF)
             self.mpu.a = self.mem[HEXBUF]
             self._carry(False)
         else:
@@ -245,7 +261,7 @@ class MonitorRig:
             typed.append(chr(k))
         if not typed:
             self.set_word(ADDR, 0x0200)
-            self.mem[CKSUM] = 2
+            self.mem.store(CKSUM, 2)
             self._carry(False)
             return
         digits = ("0000" + "".join(typed))[-4:]
@@ -256,7 +272,7 @@ class MonitorRig:
             self._carry(True)
             return
         self.set_word(ADDR, value)
-        self.mem[CKSUM] = 0
+        self.mem.store(CKSUM, 0)
         self._carry(False)
 
     def _gcnt(self):
