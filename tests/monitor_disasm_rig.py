@@ -95,7 +95,7 @@ class MonitorRig:
         self.traps = {}
         for name in ("OUTALL", "OUTPUT", "CRCK", "CRLOW", "CRLF", "WRAX", "NUMA", "BLANK",
                      "BLANK2", "PCLLD", "SADDR", "HEX", "PACK", "ADDIN", "GCNT", "DONE",
-                     "RCHEK", "RDRUB", "CLR", "TTYTST", "REGLIN", "ERRMSG", "READ", "CUREAD"):
+                     "RCHEK", "RDRUB", "CLR", "PSL1", "TTYTST", "REGLIN", "ERRMSG", "READ", "CUREAD"):
             self.traps[self.labels[name]] = (name, getattr(self, "_" + name.lower()))
 
     # ---- driving -------------------------------------------------------------
@@ -200,6 +200,9 @@ class MonitorRig:
     def _blank(self):
         self._emit(" ")
 
+    def _psl1(self):
+        self._emit("/")
+
     def _blank2(self):
         self._emit("  ")
 
@@ -276,7 +279,6 @@ class MonitorRig:
         self._carry(False)
 
     def _gcnt(self):
-        self._emit("/")
         k = self._key()
         if k == CR:
             self.count = 1

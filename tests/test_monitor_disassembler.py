@@ -146,8 +146,8 @@ def test_k_count_is_decimal_and_savpc_is_left_after_the_last_line():
 
 def test_k_call_order_and_a_keyboard_look_between_lines():
     rig, _ = k_command("0300 03")
-    names = [c for c in rig.calls if c in ("ADDIN", "CRLOW", "GCNT", "CRCK", "DONE", "RCHEK")]
-    assert names == ["ADDIN", "CRLOW", "GCNT", "CRCK",
+    names = [c for c in rig.calls if c in ("ADDIN", "CRLOW", "PSL1", "GCNT", "CRCK", "DONE", "RCHEK")]
+    assert names == ["ADDIN", "CRLOW", "PSL1", "GCNT", "CRCK",
                      "CRCK", "DONE", "RCHEK", "CRCK", "DONE", "RCHEK", "CRCK", "DONE"]
     assert rig.stream == "*=0300 \n/03\n" + "".join(line + "\n" for line in LISTING[:3])
 
