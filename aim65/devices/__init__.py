@@ -1,0 +1,1 @@
+"""Device models attached to the chips' pins (the cassette decks, the teletype, ...)."""
