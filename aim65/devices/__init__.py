@@ -1,1 +1,1 @@
-"""Device models attached to the chips' pins (the cassette decks, the teletype, ...)."""
+"""Models of the AIM 65's chips and of the devices wired to their pins."""
