@@ -13,13 +13,13 @@ from __future__ import annotations
 
 import re
 
-from aim65.bus import Bus
-from aim65.cpu import CPU
+from aim65.core.bus import Bus, Region
+from aim65.core.cpu import CPU
 from aim65.devices.cassette import CassetteDecks
 from aim65.firmware.build import new_monitor_rom
-from aim65.irq import IrqLine
-from aim65.scheduler import Scheduler
-from aim65.via6522 import VIA6522
+from aim65.core.irq import IrqLine
+from aim65.core.scheduler import Scheduler
+from aim65.devices.via6522 import VIA6522
 
 CR, SPACE = 0x0D, 0x20
 CARRY, ZERO, DECIMAL = 0x01, 0x02, 0x08
@@ -94,17 +94,15 @@ class MonitorRig:
         self.labels = rom.labels
         self.scheduler = Scheduler()
         self.irq = IrqLine(self.scheduler)
-        self.bus = bus = Bus(ram_kib)
-        for page in range(ram_kib * 4, 0xA0):       # the conformance machine reads $FF there
-            bus.ram[page << 8:(page + 1) << 8] = [0xFF] * 256
-        bus.map_ram(0xA4, 0xA5)                      # RIOT RAM (no RIOT I/O needed here)
-        bus.ram[0xA400:0xA500] = [0] * 256          # all RAM holds $00 at power-up
+        self.bus = bus = Bus()                      # open bus reads $FF
+        bus.map(Region(0, ram_kib * 1024 - 1, "ram", "RAM"))
+        bus.map(Region(0xA400, 0xA47F, "ram", "RIOT RAM"))
         self.cpu = CPU(bus)
         self.scheduler.cpu = self.cpu
         self.via = VIA6522(self.scheduler, self.irq, name="system VIA")
-        bus.map_device(0xA8, 0xAC, self.via.read, self.via.write, self.via)
+        bus.map(Region(0xA800, 0xABFF, "io", "system VIA", self.via, 0x0F))
         self.via.set_input("B", 0x48, 0x48)         # PB3 = KB, PB6 idle
-        bus.map_rom(0xE000, rom.image)
+        bus.map(Region(0xE000, 0xFFFF, "rom", "monitor"), rom.image)
         bus.load(0xE000, message_table())
         self.decks = CassetteDecks(self.via, self.scheduler)
         self.events = parse_keys(keys)
