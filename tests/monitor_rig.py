@@ -117,6 +117,7 @@ class MonitorRig:
             "REDOUT", "RED1", "CUREAD", "READ", "RDRUB", "PSLS", "HEX", "PACK", "NUMA", "NOUT",
             "WRAX", "ADDIN", "ADDNE", "FROM", "TO", "BLANK", "BLANK2", "QM", "EQUAL", "PSL1",
             "SEMI", "SADDR", "LDAY", "MEMERR", "CLR", "CLRCK", "RCHEK", "LL", "INLOW", "OUTLOW")}
+        self.traps[SENTINEL] = self._run            # a marker: `_run` returns there
         self._cold_start()
 
     # ------------------------------------------------------------------ memory and CPU
@@ -142,34 +143,33 @@ class MonitorRig:
         cpu.pc = ((hi << 8) | lo) + 1 & 0xFFFF
         cpu.processorCycles += 12
 
-    def _step(self) -> None:
-        cpu, sched = self.cpu, self.scheduler
-        pc = cpu.pc
-        rd = self.bus.readers[pc >> 8]
-        op = self.bus.ram[pc] if rd is None else rd(pc)
-        cpu.pc = (pc + 1) & 0xFFFF
-        cpu.excycles = 0
-        cpu.addcycles = cpu.extracycles[op]
-        cpu.instruct[op](cpu)
-        cpu.pc &= 0xFFFF
-        cpu.processorCycles += cpu.cycletime[op] + cpu.excycles
-        if cpu.processorCycles >= sched.deadline:
-            sched.run_due()
-
     def _run(self, until_sp: int | None = None) -> None:
         """Run until the PC reaches SENTINEL with S = until_sp (a finished `call`)."""
-        cpu, traps = self.cpu, self.traps
+        cpu, traps, sched = self.cpu, self.traps, self.scheduler
+        readers, ram = self.bus.readers, self.bus.ram
+        instruct, cycletime, extracycles = cpu.instruct, cpu.cycletime, cpu.extracycles
         while True:
-            if self.scheduler.stop_reason:
-                raise Stop(self.scheduler.stop_reason)
+            if sched.stop_reason:
+                raise Stop(sched.stop_reason)
             pc = cpu.pc
-            if pc == SENTINEL and cpu.sp == until_sp:
-                return
             handler = traps.get(pc)
             if handler is not None:
+                if pc == SENTINEL:
+                    if cpu.sp != until_sp:
+                        raise RuntimeError("a ROM routine returned to the wrong level")
+                    return
                 handler()
-            else:
-                self._step()
+                continue
+            rd = readers[pc >> 8]
+            op = ram[pc] if rd is None else rd(pc)
+            cpu.pc = (pc + 1) & 0xFFFF
+            cpu.excycles = 0
+            cpu.addcycles = extracycles[op]
+            instruct[op](cpu)
+            cpu.pc &= 0xFFFF
+            cpu.processorCycles += cycletime[op] + cpu.excycles
+            if cpu.processorCycles >= sched.deadline:
+                sched.run_due()
 
     def call(self, addr: int, a: int | None = None, x: int | None = None, y: int | None = None) -> int:
         """Call a ROM routine from a Python model; returns A."""
@@ -188,6 +188,12 @@ class MonitorRig:
         self._run(until_sp=sp)
         cpu.pc = here
         return cpu.a
+
+    def then(self, action, keys: str = "") -> "MonitorRig":
+        """At the next key wait, call action(rig), then type keys (before run)."""
+        self.events.append(("", action))
+        self.events.extend(parse_keys(keys))
+        return self
 
     def run(self) -> str:
         """Run the keys; returns the transcript."""
@@ -315,6 +321,9 @@ class MonitorRig:
             if not self.events:
                 raise Stop("end")
             name, code = self.events.pop(0)
+            if callable(code):              # a test's action between keys, not a key
+                code(self)
+                continue
             self.display_lines.append(f"|{self._shown_text(cursor and code is not None)}| {name}")
             if code is None:
                 self.decks.rewind()

@@ -82,6 +82,16 @@ class Tape:
         del self._positions[i:]
         del self._levels[i:]
 
+    def erase_between(self, start: int, end: int) -> None:
+        """Remove the changes in start..end-1: the level at start holds through (a dropout)."""
+        i, j = bisect_left(self._positions, start), bisect_left(self._positions, end)
+        level_after = self.level_at(end)
+        del self._positions[i:j]
+        del self._levels[i:j]
+        if self.level_at(end) != level_after:
+            self._positions.insert(i, end)
+            self._levels.insert(i, level_after)
+
     def record(self, position: int, level: int) -> None:
         """Record a change to level at position; what followed it is erased."""
         level = 1 if level else 0
