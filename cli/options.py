@@ -11,7 +11,7 @@ import os
 from pathlib import Path
 
 from aim65.config import MAX_RAM_KIB, ConfigError, MachineConfig, socket_address
-from peripherals.kinematics import leg_lengths
+from peripherals.kinematics import PoseError, leg_lengths, parse_pose
 from peripherals.leg import MAX_LENGTH_IN, MIN_LENGTH_IN
 from peripherals.robot import CLOCK_HZ, DEFAULT_LENGTH_IN, DEFAULT_PPS, LEGS, RobotOptions, cycles_per_turn
 
@@ -76,11 +76,9 @@ def leg_lengths_option(text: str):
     if text.lower().startswith("pose="):
         # the legs of a pose (Table III-1 geometry), e.g. pose=0,0,20,0,0,0
         try:
-            pose = [float(p) for p in text[5:].split(",")]
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"--legs-init: bad pose {text[5:]!r}") from None
-        if len(pose) != 6:
-            raise argparse.ArgumentTypeError("--legs-init: pose=X0,Y0,Z0,A,B,G needs 6 numbers")
+            pose = parse_pose(text[5:])
+        except PoseError as exc:
+            raise argparse.ArgumentTypeError(f"--legs-init: {exc}") from None
         text = ",".join(repr(float(x)) for x in leg_lengths(pose))
     values = _six(text, float, "--legs-init")
     if values is None:
@@ -178,7 +176,8 @@ def check_output_path(path: str | None, option: str) -> None:
 
 def machine_config(args, with_robot: bool = True) -> MachineConfig:
     """The MachineConfig the options describe (every ROM file read and checked)."""
-    config = MachineConfig(ram_kib=args.ram, step=getattr(args, "step", False), tty=getattr(args, "tty", False))
+    config = MachineConfig(ram_kib=args.ram, step=getattr(args, "step", False),
+                           tty=getattr(args, "tty", False))
     if getattr(args, "monitor_rom", None) == "new":
         config = MachineConfig(**{**config.__dict__, "monitor": "new"})
     elif getattr(args, "monitor_rom", None):
@@ -240,5 +239,11 @@ def build_machine(args, with_robot: bool = True):
         raise SystemExit(f"aim65: cannot build a ROM: {str(exc).splitlines()[0]}") from None
     machine.hostport.tape.folder = tape
     if args.printer:
-        machine.printer.open(args.printer)
+        paper = open(args.printer, "w", encoding="latin-1")
+
+        def log(line, text):
+            paper.write(text.rstrip() + "\n")
+            paper.flush()
+        machine.printer.add_line_listener(log)
+        machine.hostport.printer.listeners.append(log)
     return machine

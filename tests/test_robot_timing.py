@@ -3,12 +3,13 @@ import argparse
 import types
 
 import pytest
-from robot_rig import ORB, Rig
+from rigs import ORB, RobotRig
 
+from aim65.config import MachineConfig
 from aim65.machine import Machine
-from peripherals import robot as robot_module
+from peripherals.leg import length_counts
 from peripherals.board import ControllerBoard
-from peripherals.robot import CLOCK_HZ, DEFAULT_PPS, Robot
+from peripherals.robot import CLOCK_HZ, DEFAULT_PPS, RobotOptions
 
 
 def first_complete_cycle(rig, step):
@@ -20,7 +21,7 @@ def first_complete_cycle(rig, step):
 
 @pytest.mark.parametrize("pps,pulses", [(DEFAULT_PPS, 37), (2.0, 11), (25.0, 300)])
 def test_a_move_of_n_pulses_takes_n_over_pps_seconds(pps, pulses):
-    rig = Rig(pps=pps)
+    rig = RobotRig(pps=pps)
     rig.load(2, pulses)
     start = rig.now
     turn = CLOCK_HZ / pps
@@ -30,7 +31,7 @@ def test_a_move_of_n_pulses_takes_n_over_pps_seconds(pps, pulses):
 
 
 def test_six_legs_move_at_once_and_the_slowest_decides():
-    rig = Rig(lengths_in=[20.5] * 6)
+    rig = RobotRig(lengths_in=[20.5] * 6)
     targets = [150, 170, 160, 100, 200, 161]
     for k, n in enumerate(targets):
         rig.load(k, n)
@@ -44,7 +45,7 @@ def test_six_legs_move_at_once_and_the_slowest_decides():
 
 
 def test_pb4_read_catches_up_without_any_event_having_run():
-    rig = Rig()
+    rig = RobotRig()
     rig.load(0, 8)
     rig.cpu.processorCycles += 7 * 250_000          # time passes, no event is run
     assert not rig.movement_complete()
@@ -54,7 +55,7 @@ def test_pb4_read_catches_up_without_any_event_having_run():
 
 
 def test_lengths_are_a_function_of_time_between_pulses():
-    rig = Rig()
+    rig = RobotRig()
     rig.load(4, 32)                                  # one inch
     start = rig.now
     rig.cpu.processorCycles = start + 2_000_000      # 8 turns: a quarter inch
@@ -65,7 +66,7 @@ def test_lengths_are_a_function_of_time_between_pulses():
 
 
 def test_one_pending_event_per_moving_leg_and_none_when_idle():
-    rig = Rig(trace=True)
+    rig = RobotRig(trace=True)
     starts = []
     for k in range(3):
         rig.load(k, 5 + k)
@@ -78,7 +79,7 @@ def test_one_pending_event_per_moving_leg_and_none_when_idle():
 
 
 def test_trace_logs_writes_loads_and_leg_start_stop_with_cycles():
-    rig = Rig(trace=True)
+    rig = RobotRig(trace=True)
     rig.load(1, 3)
     rig.advance(4 * 250_000)
     lines = rig.trace.getvalue().splitlines()
@@ -91,7 +92,7 @@ def test_trace_logs_writes_loads_and_leg_start_stop_with_cycles():
 
 
 def test_status_line_shows_each_leg():
-    rig = Rig()
+    rig = RobotRig()
     rig.load(5, 2)
     line = rig.robot.status_line()
     assert line.startswith("PB4=0 ")
@@ -99,7 +100,7 @@ def test_status_line_shows_each_leg():
 
 
 def test_polling_pb4_needs_no_catch_up_between_events(monkeypatch):
-    rig = Rig()
+    rig = RobotRig()
     for k in range(6):
         rig.load(k, 300)
     calls = []
@@ -122,8 +123,8 @@ POLL_PROGRAM = [0xA9, 0xFF, 0x8D, 0x03, 0xA0, 0xA9, 0xEF, 0x8D, 0x02, 0xA0,
 
 def test_on_the_machine_a_6502_poll_loop_sees_pb4_rise_on_time():
     blank = bytes([0xEA]) * 8192                    # no firmware needed for this program
-    machine = Machine(basic_rom=blank, monitor_rom=blank)
-    robot = Robot(machine.user_via, machine.scheduler, pps=40.0)
+    machine = Machine(MachineConfig(peripherals=(RobotOptions(pps=40.0),)).with_rom("Z23+Z22", blank))
+    robot = machine.peripherals["robot"]
     for i, byte in enumerate(POLL_PROGRAM):
         machine.poke(0x200 + i, byte)
     machine.jump(0x200)
@@ -137,23 +138,24 @@ def test_on_the_machine_a_6502_poll_loop_sees_pb4_rise_on_time():
     assert machine.cycles - start >= 500_000
 
 
-def test_command_line_options_and_from_args():
+def test_command_line_options_build_the_robot_of_the_config():
+    from cli.options import add_robot_arguments
     parser = argparse.ArgumentParser()
-    robot_module.add_arguments(parser)
-    rig = Rig()
-    machine = types.SimpleNamespace(user_via=rig.via, scheduler=rig.scheduler)
+    add_robot_arguments(parser)
     args = parser.parse_args([])
     assert args.pps == DEFAULT_PPS and args.legs_init == [15.5] * 6
-    assert robot_module.from_args(parser.parse_args(["--no-robot"]), machine) is None
     args = parser.parse_args(["--pps", "8", "--legs-init", "20.5",
                               "--registers-init", "150,160,160,160,160,160"])
-    made = robot_module.from_args(args, machine)
+    rig = RobotRig()
+    options = RobotOptions(pps=args.pps, lengths_in=tuple(args.legs_init),
+                           registers=tuple(args.registers_init))
+    made = options(types.SimpleNamespace(user_via=rig.via, scheduler=rig.scheduler))
     assert made.report()["motors"][0] == "backward"
     assert made.boards[0].next_event_cycle() == 10 * 125_000
     assert parser.parse_args(["--pps", "2000"]).pps == 2000.0           # fast runs for tests
     posed = parser.parse_args(["--legs-init", "pose=0,0,20,0,0,0"]).legs_init
     assert posed == pytest.approx([21.50397, 21.50367, 21.50210, 21.50210, 21.50367, 21.50397], abs=1e-5)
-    assert robot_module.counts_for_length(20.51) == 160 == robot_module.counts_for_length(15.5 + 160 / 32)
+    assert length_counts(20.51) == 160 == length_counts(15.5 + 160 / 32)
     assert parser.parse_args(["--pps", "100000"]).pps == 100_000.0       # fast-forward
     for bad in (["--pps", "0"], ["--pps", "2000000"], ["--legs-init", "30"], ["--legs-init", "1,2"],
                 ["--legs-init", "pose=0,0,40,0,0,0"], ["--legs-init", "pose=1,2"],
@@ -164,14 +166,12 @@ def test_command_line_options_and_from_args():
 
 def test_basic_program_loads_a_leg_and_waits_for_movement_complete():
     """End to end: BASIC's POKEs -> VIA -> demultiplexer -> register; PB4 -> PEEK."""
-    from aim65.frontend.scripted import boot
+    from basic.session import boot_basic, machine_with_basic
 
-    machine = Machine()
-    robot = Robot(machine.user_via, machine.scheduler, pps=10.0)     # 5 pulses: half a second
-    boot(machine, enter_basic=True)
-    machine.keyboard.type("\n\n")
-    assert machine.run(20_000_000) == "keywait"
-    machine.keyboard.type("10 POKE 40963,255:POKE 40962,239:POKE 40960,7\n"
+    machine = machine_with_basic(peripherals=(RobotOptions(pps=10.0),))     # 5 pulses: half a second
+    robot = machine.peripherals["robot"]
+    boot_basic(machine)
+    machine.type("10 POKE 40963,255:POKE 40962,239:POKE 40960,7\n"
                           "15 POKE 40961,5:POKE 40960,2:POKE 40960,7:W=0\n"
                           "20 IF PEEK(40960)=23 THEN 40\n"
                           "30 W=W+1:GOTO 20\n"
