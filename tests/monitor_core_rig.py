@@ -1,8 +1,8 @@
 """A machine with the new monitor ROM for the core part's tests.
 
 `CoreRig` builds an AIM 65 with the new monitor (aim65/firmware/monitor/),
-the thermal print head model on the system VIA and the RUN/STEP switch
-following `{STEP}`/`{RUN}` in key scripts. It can:
+its thermal print head on the system VIA, and the RUN/STEP switch following
+`{STEP}`/`{RUN}` in key scripts. It can:
   - boot cold (the genuine power-up: greeting, printer on) or warm with the
     printer off (the monitor RAM preset as a cold start leaves it, but PRIFLG
     0), which skips the slow printed lines of the greeting;
@@ -14,7 +14,6 @@ following `{STEP}`/`{RUN}` in key scripts. It can:
 from __future__ import annotations
 
 from aim65.config import MachineConfig
-from aim65.devices.printer_head import PrinterHead
 from aim65.firmware.build import new_monitor_rom
 from aim65.firmware.entries import MONITOR_RAM
 from aim65.frontend.scripted import end_label
@@ -39,13 +38,13 @@ def label(name: str) -> int:
 class CoreRig:
     def __init__(self, *, printer: bool = True, basic: bool = False, step: bool = False,
                  ram_kib: int = 4) -> None:
-        config = MachineConfig(monitor="new", step=step, ram_kib=ram_kib)
+        config = MachineConfig(monitor="new", step=step, ram_kib=ram_kib, printer=printer)
         if basic:
             from basic.build import basic_rom
             image = basic_rom()
             config = config.with_rom("Z26+Z25", bytes(image.image), "basic", dict(image.labels))
         self.m = m = Machine(config)
-        self.head = PrinterHead(m.system_via, m.scheduler, monitor_image=rom(), powered=printer)
+        self.head = m.printer                            # the print head on the system VIA
         m.typist.on_event = self._event
         m.set_stop_on_open_bus(True)
         m.poke(SENTINEL, 0xEA)                          # NOP

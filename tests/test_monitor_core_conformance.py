@@ -4,21 +4,18 @@ with the print head model reading the paper. And our BASIC on the new monitor.
 """
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
 from monitor_core_rig import CoreRig
 
-CASES = Path(__file__).resolve().parents[2] / "shared" / "conformance-monitor"
 CORE_CASES = ["prompt_unknown", "mem_display", "addr_digits", "addr_edit", "registers",
               "n_socket_empty", "reset_warm", "basic_cold_warm"]
 
 
 @pytest.mark.parametrize("name", CORE_CASES)
-def test_core_transcript(name):
-    keys = (CASES / f"{name}.keys").read_text(encoding="latin-1")
-    expected = (CASES / f"{name}.out").read_text(encoding="latin-1")
+def test_core_transcript(conformance_monitor, name):
+    keys = (conformance_monitor / f"{name}.keys").read_text(encoding="latin-1")
+    expected = (conformance_monitor / f"{name}.out").read_text(encoding="latin-1")
     rig = CoreRig(basic="basic" in name)
     rig.keys(keys)
     assert rig.transcript() == expected
