@@ -175,3 +175,15 @@ def test_k_default_address_is_0200():
     rig, _ = k_command("\n\n")
     assert rig.stream == "*=\n/\n 0200 00 BRK \n"
     assert rig.word(SAVPC) == 0x0201
+
+
+# ---- the genuine transcripts, through the whole new monitor (with its core part) ---------
+
+@pytest.mark.parametrize("name", ["disasm_modes", "disasm_opcodes_lo", "disasm_count", "go_brk",
+                                  "printer_keys"])
+def test_conformance_transcript(conformance_monitor, name):
+    from monitor_core_rig import CoreRig
+    keys = (conformance_monitor / f"{name}.keys").read_text(encoding="latin-1")
+    rig = CoreRig()
+    rig.keys(keys)
+    assert rig.transcript() == (conformance_monitor / f"{name}.out").read_text(encoding="latin-1")
