@@ -180,7 +180,7 @@ def test_k_default_address_is_0200():
 # ---- the genuine transcripts, through the whole new monitor (with its core part) ---------
 
 @pytest.mark.parametrize("name", ["disasm_modes", "disasm_opcodes_lo", "disasm_count", "go_brk",
-                                  "printer_keys"])
+                                  "trace_step", "printer_keys"])
 def test_conformance_transcript(conformance_monitor, name):
     from monitor_core_rig import CoreRig
     keys = (conformance_monitor / f"{name}.keys").read_text(encoding="latin-1")
