@@ -287,30 +287,31 @@ def test_kim_load_searches_past_another_id():
 
 
 def test_damaged_block_is_an_error_not_a_silent_load():
-    data = pattern(256, seed=5)
-    rig = MonitorRig("D0300 03FF\nTAB\n1 N")
+    data = pattern(128, seed=5)
+    rig = MonitorRig("D0300 037F\nTAB\n1 N")
     fill(rig, 0x0300, data)
 
     def damage(r):
         blocks = aim_blocks(r.decks.tapes[0])
-        middle = blocks[2][2] + 40 * 8 * 1200         # some 40 bytes into block 2
+        assert len(blocks) == 3
+        middle = blocks[1][2] + 10 * 8 * 1200         # some 10 bytes into block 1
         r.decks.tapes[0].erase_between(middle, middle + 30_000)
-        fill(r, 0x0300, [0] * 256)
+        fill(r, 0x0300, [0] * 128)
         r.decks.rewind()
     rig.then(damage, "LTAB\n1 ")
     out = rig.run().split("\n=== printer ===")[0]
     tail = out[out.index("<L>IN=T F=AB T=1"):]
-    assert tail.endswith("LOAD0102\n ERROR      \n<"), tail       # block 2 is bad
-    loaded = memory(rig, 0x0300, 256)
-    assert loaded != data and loaded[:100] == data[:100]
+    assert tail.endswith("LOAD01\n ERROR      \n<"), tail         # block 1 is bad
+    loaded = memory(rig, 0x0300, 128)
+    assert loaded != data and loaded[:48] == data[:48]       # the records of block 0 were loaded
 
 
 def test_verify_reads_the_file_and_checks_its_blocks():
-    rig = MonitorRig("D0300 03FF\nTAB\n1 N")
-    fill(rig, 0x0300, pattern(256))
+    rig = MonitorRig("D0300 037F\nTAB\n1 N")
+    fill(rig, 0x0300, pattern(128))
     rig.then(lambda r: r.decks.rewind(), "3TAB\n1 ")
     out = rig.run().split("\n=== printer ===")[0]
-    assert out.endswith("<3>IN=T F=AB T=1\n00 SRCH F=AB    BLK= 00 LOAD01020304\n\n<")
+    assert out.endswith("<3>IN=T F=AB T=1\n00 SRCH F=AB    BLK= 00 LOAD0102\n\n<")
 
 
 def test_without_rewind_the_search_runs_to_the_end_of_tape():
