@@ -3,7 +3,6 @@ monitor's tape code on them (reference A7 "Tape files by blocks", "KIM-1 format"
 T-format round trips at TSPEED $C7, $5A and $5B, a KIM round trip at $5A, several
 blocks, a damaged block, rewind, end of tape. The tape is decoded here by the
 reference's rules, independently of the ROM's reader."""
-import re
 
 from aim65.core.irq import IrqLine
 from aim65.core.scheduler import Scheduler
