@@ -3,17 +3,11 @@ A5, A7, A8), run in the new ROM with the rest of the monitor modelled in Python
 (tests/monitor_rig.py): the record format and its checksum, D/L round trips through
 the record text, MORE?, the end record, checksum errors, the devices; and the
 genuine transcripts of these commands."""
-import os
 import re
-from pathlib import Path
 
 import pytest
 
 from monitor_rig import MonitorRig
-
-REPO = Path(__file__).resolve().parents[1]
-FOLDER = Path(os.environ.get("AIM65_CONFORMANCE_MONITOR")
-              or REPO.parent / "shared" / "conformance-monitor")
 
 TSPEED, BKFLG, PRIFLG, INFLG, OUTFLG = 0xA408, 0xA410, 0xA411, 0xA412, 0xA413
 ADDR, CKSUM, NAME, TAPIN, TAPOUT, TAPTR2 = 0xA41C, 0xA41E, 0xA42E, 0xA434, 0xA435, 0xA437
@@ -236,25 +230,20 @@ def test_outck_and_chekar_keep_the_sum():
 
 # ---------------------------------------------------------------- the genuine transcripts
 
-def case(name):
-    keys = (FOLDER / f"{name}.keys").read_bytes().decode("latin-1")
-    out = (FOLDER / f"{name}.out").read_bytes().decode("latin-1")
+def case(folder, name):
+    keys = (folder / f"{name}.keys").read_bytes().decode("latin-1")
+    out = (folder / f"{name}.out").read_bytes().decode("latin-1")
     return keys, out
 
 
-needs_transcripts = pytest.mark.skipif(not FOLDER.is_dir(), reason=f"no transcripts at {FOLDER}")
-
-
-@needs_transcripts
 @pytest.mark.parametrize("name", ["dump_devices", "load_keyboard", "tape_toggles", "tape_roundtrip"])
-def test_transcript(name):
-    keys, out = case(name)
+def test_transcript(conformance_monitor, name):
+    keys, out = case(conformance_monitor, name)
     assert MonitorRig(keys).run() == out
 
 
-@needs_transcripts
-def test_mem_fail_load_part():
-    _, out = case("mem_fail")
+def test_mem_fail_load_part(conformance_monitor):
+    _, out = case(conformance_monitor, "mem_fail")
     got = MonitorRig("L\n;020FFF0102").run()
     want_stream = stream(out)
     assert stream(got).endswith(want_stream[want_stream.index("<L>IN="):])
