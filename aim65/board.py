@@ -22,14 +22,12 @@ from dataclasses import dataclass
 
 from aim65.config import MONITOR_SOCKETS, SOCKETS, MachineConfig, RomImage
 from aim65.core.bus import Region
+from aim65.devices.cassette import CassetteDecks
 from aim65.devices.display import Display
-from aim65.devices.hostport import HostPort
 from aim65.devices.keyboard import Keyboard
 from aim65.devices.pia6520 import PIA6520
-from aim65.devices.printer import Printer
 from aim65.devices.printer_head import PrinterHead
 from aim65.devices.riot6532 import RIOT6532
-from aim65.devices.tape import TapeDeck
 from aim65.devices.via6522 import VIA6522
 
 SYSVIA_KB_SWITCH = 0x08        # PB3: 1 = keyboard, 0 = TTY
@@ -53,7 +51,6 @@ MEMORY_MAP: tuple[MapEntry, ...] = (
     MapEntry(0xA000, 0xA3FF, "user_via", "user 6522 VIA (Z1), 16 registers mirrored every 16 bytes", 0x0F),
     MapEntry(0xA400, 0xA47F, "riot_ram", "RIOT RAM: the monitor's variables (code runs here too)"),
     MapEntry(0xA480, 0xA49F, "riot", "RIOT registers: keyboard matrix, interval timer", 0x1F),
-    MapEntry(0xA7F0, 0xA7FF, "hostport", "emulator-only host port used by the old monitor", 0x0F),
     MapEntry(0xA800, 0xABFF, "system_via", "system 6522 VIA (Z32): printer, TTY, cassette, KB/TTY switch",
              0x0F),
     MapEntry(0xAC00, 0xAFFF, "pia", "6520 PIA (Z30): the 20-character display, mirrored every 4 bytes", 0x03),
@@ -92,9 +89,8 @@ def build(machine, config: MachineConfig) -> None:
     machine.pia = PIA6520(sched, irq, name="PIA")
     machine.keyboard = Keyboard(sched)
     machine.display = Display()
-    machine.hostport = HostPort(Printer(None), TapeDeck("."), machine.keyboard)
     devices = {"user_via": machine.user_via, "system_via": machine.system_via, "riot": machine.riot,
-               "pia": machine.pia, "hostport": machine.hostport}
+               "pia": machine.pia}
 
     ram_top = config.ram_kib * 1024
     for entry in MEMORY_MAP:
@@ -111,6 +107,7 @@ def build(machine, config: MachineConfig) -> None:
     monitor_image = bytes(bus.ram[0xE000:0x10000])
     machine.printer = PrinterHead(machine.system_via, sched, monitor_image=monitor_image,
                                   powered=config.printer)
+    machine.cassettes = CassetteDecks(machine.system_via, sched)
 
     set_switches(machine, kb=not config.tty)
     machine.keyboard.attach(machine.riot)
@@ -134,6 +131,6 @@ def _roms(config: MachineConfig):
     start = SOCKETS[MONITOR_SOCKETS[0]][0]
     if any(rom.address <= 0xFFFF and rom.end >= start for rom in config.roms):
         return
-    from aim65.firmware.build import monitor_rom, new_monitor_rom
-    rom = new_monitor_rom() if config.monitor == "new" else monitor_rom()
+    from aim65.firmware.build import monitor_rom
+    rom = monitor_rom()
     yield RomImage(start, bytes(rom.image), "monitor", dict(rom.labels))

@@ -94,6 +94,21 @@ class Machine:
         """Type keys written in the monitor transcripts' notation (`{ESC}`, `{POLL 3}` ...)."""
         self.typist.add(parse_monitor_keys(notation))
 
+    def switch_event(self, name: str) -> None:
+        """A key script's event: {STEP} / {RUN} move the switch, {REWIND} rewinds the tapes."""
+        if name in ("STEP", "RUN"):
+            self.step_switch = name == "STEP"
+        elif name == "REWIND":
+            self.cassettes.rewind()
+
+    def key_wait(self, waiting: bool) -> None:
+        """The firmware entered (True) or left (False) its key wait: the user's time is not
+        tape time (monitor reference B5)."""
+        if waiting:
+            self.cassettes.pause()
+        else:
+            self.cassettes.resume()
+
     def use_typist(self, typist) -> None:
         """Replace the typist (e.g. by a HumanTypist for a person at a terminal)."""
         if typist is not self.typist:
@@ -335,8 +350,6 @@ class Machine:
         self.jump(BASIC_COLD)
 
     def close(self) -> None:
-        self.hostport.tape.close()
-        self.hostport.printer.close()
         for device in self.peripherals.values():
             close = getattr(device, "close", None)
             if close is not None:

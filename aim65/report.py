@@ -12,7 +12,7 @@ def machine_report(machine) -> dict:
         "cpu": {"pc": cpu.pc, "a": cpu.a, "x": cpu.x, "y": cpu.y, "sp": cpu.sp, "p": cpu.p},
         "via": machine.user_via.state(),
         "display": machine.display.text,
-        "printer": machine.printer.text().splitlines() or list(machine.hostport.printer.lines),
+        "printer": machine.printer.text().splitlines(),
     }
     for device in machine.peripherals.values():
         report.update(device.report())

@@ -21,16 +21,22 @@ not wait.
   (or at a key wait, if that comes first). A raw script's key (BASIC's) also goes
   down at a GET, which asks for the next key as a key wait does.
 - A key stays down until the keyboard routine has decoded it (GETKY returns) or
-  for HOLD_LIMIT cycles if nothing decodes it. A character the matrix cannot make
+  for HOLD_LIMIT cycles if nothing decodes it; the key that resumes a paused
+  command stays down until the next look (that look waits for its release, so it
+  is not counted). A character the matrix cannot make
   goes down as a stand-in key, and GETKY's result is replaced by the character.
 - At every key event the display is noted (`lines`, the transcript's third
   section). With no key left at a key wait the run stops ("keywait").
 
 `HumanTypist` types what a person types at a terminal, as a person does: each
 key is held for a human time and released for a human time, so any scanning
-routine sees it (BASIC's break check, a program reading the matrix). A key
-goes down at once when the firmware waits for a key, or HUMAN_WAIT cycles after
-it was typed if the firmware is busy.
+routine sees it (BASIC's break check, a program reading the matrix). Keys go
+down in the order typed: at once when the firmware waits for a key (GETKY, or a
+program's GET), F1 (BASIC's break key) HUMAN_WAIT cycles after it was typed
+while a program runs, any other key after HUMAN_FALLBACK cycles if the firmware
+never waits (a program scanning the matrix itself). While the machine prints a
+line, keys wait for the firmware, as a typist at the real AIM waits for the
+printer.
 """
 from __future__ import annotations
 
@@ -40,10 +46,12 @@ from aim65.firmware.entries import GETKY, MONITOR_ROM_START, RCHEK, ROONEK
 from aim65.keynotation import Event, Key
 
 HOLD_LIMIT = 50_000          # 50 ms: a key nothing decodes comes up again
+RESUME_HOLD_LIMIT = 5_000_000   # the key resuming a pause waits for the next look (5 s at most)
 BREAK_COLUMNS = 0x7F         # BASIC's break check drives PA7 low alone
 HUMAN_HOLD = 40_000          # a person holds a key 40 ms ...
 HUMAN_GAP = 30_000           # ... and leaves 30 ms before the next
-HUMAN_WAIT = 60_000          # a key typed while the firmware is busy goes down after 60 ms
+HUMAN_WAIT = 60_000          # F1 typed while a program runs goes down after 60 ms ...
+HUMAN_FALLBACK = 400_000     # ... another key after 400 ms if the firmware never waits for one
 
 
 def _return_address(machine) -> tuple[int, int]:
@@ -80,6 +88,7 @@ class _Typist:
         if ret not in self._returns:
             self.machine.add_fetch_hook(ret, self._getky_return)
         self._returns[ret] = sp
+        self.machine.key_wait(True)
         return self.key_wait()
 
     def _getky_return(self, pc: int) -> bool:
@@ -87,6 +96,7 @@ class _Typist:
             return False
         del self._returns[pc]
         self.machine.remove_fetch_hook(pc, self._getky_return)
+        self.machine.key_wait(False)
         if self.down is not None:
             if self.down.code is not None:
                 self.machine.cpu.a = self.down.code
@@ -129,9 +139,10 @@ class ScriptTypist(_Typist):
         super().__init__(machine)
         self.queue = deque(items)
         self.lines: list[str] = []
-        self.on_event = on_event or (lambda name: None)
+        self.on_event = on_event or machine.switch_event
         self._seen_empty = True
         self._pending = False
+        self._resume_key = False          # the key down resumes a paused command
         self._looks = 0
         self.waiting_since: int | None = None
         machine.add_fetch_hook(RCHEK, self._rchek_entry)
@@ -179,6 +190,8 @@ class ScriptTypist(_Typist):
 
     def _rchek_entry(self, pc: int) -> bool:
         self._look()
+        if self._resume_key and self.down is not None:
+            self.release()
         return False
 
     def _roonek_entry(self, pc: int) -> bool:
@@ -199,7 +212,7 @@ class ScriptTypist(_Typist):
         if self.down is None and rows == 0xFF:
             self._seen_empty = True
             if self._pending and self.queue and isinstance(self.queue[0], Key) and not self.queue[0].poll:
-                self._press_next()
+                self._press_next(resume=self._pending == "resume")
 
     def _look(self) -> None:
         if self.down is not None or not self.queue:
@@ -212,20 +225,25 @@ class ScriptTypist(_Typist):
 
     # -- pressing -----------------------------------------------------------
 
-    def _press_next(self) -> None:
+    def _press_next(self, resume: bool = False) -> None:
         key = self.queue.popleft()
         self.waiting_since = None
         self.note(f"{{POLL {key.poll}}}{key.label} (poll)" if key.poll else key.label)
         self._pending = False
         self._seen_empty = False
         self._looks = 0
-        self.press(key, HOLD_LIMIT)
+        self._resume_key = resume
+        self.press(key, HOLD_LIMIT if not resume else RESUME_HOLD_LIMIT)
+
+    def release(self) -> None:
+        super().release()
+        self._resume_key = False
 
     def timed_out(self) -> None:
         pause = self.down is not None and self.down.poll and self.down.key == "SPACE"
         self.release()
         if pause:
-            self._pending = True
+            self._pending = "resume"
 
 
 class HumanTypist(_Typist):
@@ -238,14 +256,19 @@ class HumanTypist(_Typist):
         self.stop_at_keywait = stop_at_keywait
         self.waiting = False
         self._free_at = 0                  # the next key may go down from this cycle on
-        self._typed_at: deque = deque()
+        self._head_since = 0               # the cycle the head of the queue became the next key
         self._token = None
+        machine.add_fetch_hook(ROONEK, self._roonek_entry)
+
+    def detach(self) -> None:
+        super().detach()
+        self.machine.remove_fetch_hook(ROONEK, self._roonek_entry)
+        self.machine.scheduler.cancel(self._token)
 
     def add(self, items) -> None:
-        for item in items:
-            if isinstance(item, Key):
-                self.queue.append(item)
-                self._typed_at.append(self.now)
+        if not self.queue:
+            self._head_since = self.now
+        self.queue.extend(item for item in items if isinstance(item, Key))
         self._schedule_busy_press()
 
     def key_wait(self) -> bool:
@@ -258,28 +281,42 @@ class HumanTypist(_Typist):
                 return True
             return False
         self.waiting = False
-        if self.now < self._free_at:
-            self._schedule_at(self._free_at)
-            return False
-        self._press_next()
+        self._press_when_free()
         return False
 
+    def _roonek_entry(self, pc: int) -> bool:
+        ret, _ = _return_address(self.machine)
+        if ret < MONITOR_ROM_START and self.down is None and self.queue:
+            self._press_when_free()        # a program's GET asks for a key
+        return False
+
+    def _press_when_free(self) -> None:
+        if self.now >= self._free_at:
+            self._press_next()
+        else:
+            self._schedule_at(self._free_at)
+
     def _press_next(self) -> None:
-        key = self.queue.popleft()
-        self._typed_at.popleft()
-        self.press(key, HUMAN_HOLD)
+        self.machine.scheduler.cancel(self._token)
+        self._token = None
+        self.press(self.queue.popleft(), HUMAN_HOLD)
+        self._head_since = self.now
 
     def release(self) -> None:
         super().release()
         self._free_at = self.now + HUMAN_GAP
+        self._head_since = max(self._head_since, self._free_at)
         self._schedule_busy_press()
 
     def decoded(self) -> None:
         pass                               # a person lets go in their own time
 
     def _schedule_busy_press(self) -> None:
+        """The next key goes down even if the firmware never waits for one: F1 (BASIC's
+        break key) soon, other keys after a longer while (programs scanning the matrix)."""
         if self.queue and self.down is None:
-            self._schedule_at(max(self._free_at, self._typed_at[0] + HUMAN_WAIT))
+            delay = HUMAN_WAIT if self.queue[0].key == "F1" else HUMAN_FALLBACK
+            self._schedule_at(max(self._free_at, self._head_since + delay))
 
     def _schedule_at(self, cycle: int) -> None:
         sched = self.machine.scheduler

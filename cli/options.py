@@ -128,7 +128,6 @@ def add_machine_arguments(parser: argparse.ArgumentParser, robot: bool = True) -
     parser.add_argument("--report", metavar="FILE.json", help="write the machine's end state as JSON")
     parser.add_argument("--printer", metavar="FILE",
                         help="write the printer's paper tape to FILE as it is printed")
-    parser.add_argument("--tape", metavar="DIR", default=".", help="folder of NAME.tap tape files")
     parser.add_argument("--step", action="store_true", help="the RUN/STEP switch on STEP at power-up")
     parser.add_argument("--tty", action="store_true", help="the KB/TTY switch on TTY")
     if robot:
@@ -178,9 +177,7 @@ def machine_config(args, with_robot: bool = True) -> MachineConfig:
     """The MachineConfig the options describe (every ROM file read and checked)."""
     config = MachineConfig(ram_kib=args.ram, step=getattr(args, "step", False),
                            tty=getattr(args, "tty", False))
-    if getattr(args, "monitor_rom", None) == "new":
-        config = MachineConfig(**{**config.__dict__, "monitor": "new"})
-    elif getattr(args, "monitor_rom", None):
+    if getattr(args, "monitor_rom", None):
         paths = args.monitor_rom.split(",")
         if len(paths) == 1:
             image = read_image(paths[0], "monitor ROM")
@@ -230,14 +227,10 @@ def build_machine(args, with_robot: bool = True):
     from aim65.firmware.assemble import RomBuildError
     from aim65.machine import Machine
     config = machine_config(args, with_robot)
-    tape = Path(args.tape)
-    if not tape.is_dir():
-        raise UsageError(f"--tape {args.tape}: no such folder")
     try:
         machine = Machine(config)
     except RomBuildError as exc:
         raise SystemExit(f"aim65: cannot build a ROM: {str(exc).splitlines()[0]}") from None
-    machine.hostport.tape.folder = tape
     if args.printer:
         paper = open(args.printer, "w", encoding="latin-1")
 
@@ -245,5 +238,4 @@ def build_machine(args, with_robot: bool = True):
             paper.write(text.rstrip() + "\n")
             paper.flush()
         machine.printer.add_line_listener(log)
-        machine.hostport.printer.listeners.append(log)
     return machine

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 
 from py65.devices.mpu6502 import MPU
 
-from aim65.firmware.build import new_monitor_rom
+from aim65.firmware.build import monitor_rom
 
 RAM_TOP = 0x1000
 RIOT_RAM = range(0xA400, 0xA480)
@@ -188,7 +188,7 @@ class EditorRig:
     """The editor of the new monitor ROM on a bare py65 CPU."""
 
     def __init__(self, keys: str | list[int] = ""):
-        self.rom = new_monitor_rom()
+        self.rom = monitor_rom()
         self.labels = self.rom.labels
         self.mem = Memory(self.rom.image)
         self.mpu = MPU(memory=self.mem)

@@ -14,7 +14,7 @@ its thermal print head on the system VIA, and the RUN/STEP switch following
 from __future__ import annotations
 
 from aim65.config import MachineConfig
-from aim65.firmware.build import new_monitor_rom
+from aim65.firmware.build import monitor_rom
 from aim65.firmware.entries import MONITOR_RAM
 from aim65.frontend.scripted import end_label
 from aim65.machine import Machine
@@ -27,7 +27,7 @@ FLAG_C, FLAG_Z, FLAG_D, FLAG_V = 0x01, 0x02, 0x08, 0x40
 
 
 def rom():
-    return new_monitor_rom()
+    return monitor_rom()
 
 
 def label(name: str) -> int:
@@ -38,7 +38,7 @@ def label(name: str) -> int:
 class CoreRig:
     def __init__(self, *, printer: bool = True, basic: bool = False, step: bool = False,
                  ram_kib: int = 4) -> None:
-        config = MachineConfig(monitor="new", step=step, ram_kib=ram_kib, printer=printer)
+        config = MachineConfig(step=step, ram_kib=ram_kib, printer=printer)
         if basic:
             from basic.build import basic_rom
             image = basic_rom()

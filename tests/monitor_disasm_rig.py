@@ -14,7 +14,7 @@ from collections import deque
 from py65.devices.mpu6502 import MPU
 from py65.disassembler import Disassembler
 
-from aim65.firmware.build import new_monitor_rom
+from aim65.firmware.build import monitor_rom
 
 RETURN_TRAP = 0xFFF0           # an address the ROM never executes: "the call returned"
 CR, SPACE, DEL, BS, ESC = 0x0D, 0x20, 0x7F, 0x08, 0x1B
@@ -76,7 +76,7 @@ class MonitorRig:
     """
 
     def __init__(self, tty=False):
-        rom = new_monitor_rom()
+        rom = monitor_rom()
         self.labels = rom.labels
         data = [0] * 0x10000
         for a in range(0x1000, 0xA000):

@@ -16,7 +16,7 @@ import re
 from aim65.core.bus import Bus, Region
 from aim65.core.cpu import CPU
 from aim65.devices.cassette import CassetteDecks
-from aim65.firmware.build import new_monitor_rom
+from aim65.firmware.build import monitor_rom
 from aim65.core.irq import IrqLine
 from aim65.core.scheduler import Scheduler
 from aim65.devices.via6522 import VIA6522
@@ -90,7 +90,7 @@ class MonitorRig:
     """The ROM with the core modelled. `decks` and `via` are the real models."""
 
     def __init__(self, keys: str = "", ram_kib: int = 4) -> None:
-        rom = new_monitor_rom()
+        rom = monitor_rom()
         self.labels = rom.labels
         self.scheduler = Scheduler()
         self.irq = IrqLine(self.scheduler)

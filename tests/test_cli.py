@@ -97,12 +97,6 @@ def test_bad_rom_files_are_one_line_and_exit_2(capsysbinary, tmp_path, keys):
         assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
 
 
-def test_missing_tape_folder_is_exit_2(capsysbinary, tmp_path, empty_rom, keys):
-    status, _, err = run_main(capsysbinary, ["monitor", "--basic-rom", empty_rom, "--keys", keys(""),
-                                             "--tape", str(tmp_path / "nope")])
-    assert status == 2 and "--tape" in err
-
-
 def test_python_dash_m_and_stdin_keys(empty_rom):
     proc = subprocess.run([sys.executable, "-m", "cli", "monitor", "--no-robot", "--basic-rom", empty_rom,
                            "--keys", "-"], input=b"", capture_output=True, timeout=60, cwd=REPO)

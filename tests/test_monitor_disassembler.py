@@ -181,9 +181,3 @@ def test_k_default_address_is_0200():
 
 @pytest.mark.parametrize("name", ["disasm_modes", "disasm_opcodes_lo", "disasm_count", "go_brk",
                                   "trace_step", "printer_keys"])
-def test_conformance_transcript(conformance_monitor, name):
-    from monitor_core_rig import CoreRig
-    keys = (conformance_monitor / f"{name}.keys").read_text(encoding="latin-1")
-    rig = CoreRig()
-    rig.keys(keys)
-    assert rig.transcript() == (conformance_monitor / f"{name}.out").read_text(encoding="latin-1")

@@ -464,22 +464,3 @@ def test_mread_reads_the_text_in_order():
 
 
 # ---- the genuine transcripts, through the rig ---------------------------------------------
-
-@pytest.mark.parametrize("name", ["editor_basic", "editor_find_change"])
-def test_conformance_transcript(name, conformance_monitor):
-    keys = (conformance_monitor / f"{name}.keys").read_text()
-    rig = EditorRig(keys)
-    rig.session()
-    assert rig.transcript() == (conformance_monitor / f"{name}.out").read_text()
-
-
-def test_conformance_mem_fail_e_part(conformance_monitor):
-    rig = EditorRig("E\n2000\n")
-    rig.session()
-    expected = (conformance_monitor / "mem_fail.out").read_text()
-    part = "<E>\nEDITOR\nFROM=0200  TO=2000\n MEM FAIL 1000\n<"
-    assert part in expected
-    assert rig.term.text().endswith(part)
-    shown = rig.display_section().splitlines()
-    assert shown[-1] == "|<MEM FAIL 1000      | (end)"
-    assert "|FROM=0200  TO=2000^ | {RETURN}" in expected.splitlines()

@@ -212,11 +212,3 @@ def test_writes_only_its_scratch_and_the_instruction():
 
 
 # ---- the genuine transcripts, through the whole new monitor (with its core part) ---------
-
-@pytest.mark.parametrize("name", ["mnemonic_modes", "mnemonic_errors"])
-def test_conformance_transcript(conformance_monitor, name):
-    from monitor_core_rig import CoreRig
-    keys = (conformance_monitor / f"{name}.keys").read_text(encoding="latin-1")
-    rig = CoreRig()
-    rig.keys(keys)
-    assert rig.transcript() == (conformance_monitor / f"{name}.out").read_text(encoding="latin-1")

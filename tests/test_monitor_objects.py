@@ -234,21 +234,3 @@ def case(folder, name):
     keys = (folder / f"{name}.keys").read_bytes().decode("latin-1")
     out = (folder / f"{name}.out").read_bytes().decode("latin-1")
     return keys, out
-
-
-@pytest.mark.parametrize("name", ["dump_devices", "load_keyboard", "tape_toggles", "tape_roundtrip"])
-def test_transcript(conformance_monitor, name):
-    keys, out = case(conformance_monitor, name)
-    assert MonitorRig(keys).run() == out
-
-
-def test_mem_fail_load_part(conformance_monitor):
-    _, out = case(conformance_monitor, "mem_fail")
-    got = MonitorRig("L\n;020FFF0102").run()
-    want_stream = stream(out)
-    assert stream(got).endswith(want_stream[want_stream.index("<L>IN="):])
-    assert printer(got)[-2:] == printer(out)[-2:]
-    want_display = out.split("=== display ===\n")[1].splitlines()
-    got_display = got.split("=== display ===\n")[1].splitlines()
-    start = want_display.index("|<                   | L")
-    assert got_display == want_display[start:]

@@ -91,8 +91,7 @@ def end_label(reason: str) -> str:
 
 def monitor_sections(machine, reason: str) -> str:
     """The three sections of a monitor transcript (conformance-monitor README)."""
-    printed = machine.printer.text() or "".join(line.rstrip(" ") + "\n"
-                                                for line in machine.hostport.printer.lines)
+    printed = machine.printer.text()
     display = "".join(line + "\n" for line in machine.typist.lines)
     display += f"|{machine.display.transcript_text}| {end_label(reason)}\n"
     return f"{machine.transcript}\n=== printer ===\n{printed}=== display ===\n{display}"

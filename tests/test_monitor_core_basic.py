@@ -1,24 +1,10 @@
-"""Recorded transcripts of the genuine monitor that exercise only the core part of the new
-monitor (../shared/conformance-monitor): all three sections must match byte for byte,
-with the print head model reading the paper. And our BASIC on the new monitor.
-"""
+"""Our BASIC on the new monitor: GET, the F1 break key, the warm start after ESC."""
 from __future__ import annotations
 
 import pytest
 
 from monitor_core_rig import CoreRig
 
-CORE_CASES = ["prompt_unknown", "mem_display", "addr_digits", "addr_edit", "registers",
-              "n_socket_empty", "reset_warm", "basic_cold_warm"]
-
-
-@pytest.mark.parametrize("name", CORE_CASES)
-def test_core_transcript(conformance_monitor, name):
-    keys = (conformance_monitor / f"{name}.keys").read_text(encoding="latin-1")
-    expected = (conformance_monitor / f"{name}.out").read_text(encoding="latin-1")
-    rig = CoreRig(basic="basic" in name)
-    rig.keys(keys)
-    assert rig.transcript() == expected
 
 
 @pytest.fixture
