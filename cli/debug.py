@@ -56,6 +56,7 @@ def run(args) -> int:
         console = Console(Debugger(machine))
         console.say(f"aim65 debugger: {console.dbg.registers_line()}   "
                     f"{console.dbg.disasm.one(machine.cpu.pc)[1]}   (help lists the commands)")
+        console._shown = len(machine.transcript)
         if commands is not None:
             console.run_script(commands)
         elif sys.stdin.isatty():

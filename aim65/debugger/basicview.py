@@ -1,8 +1,15 @@
-"""BASIC as the debugger sees it: the program, the current line, the variables.
+"""BASIC as the debugger sees it: the program, the current line, the variables,
+and where a statement starts.
 
 Read from RAM through the zero-page pointers every AIM 65 BASIC V1.1 uses
-(TXTTAB $73, VARTAB $75, ARYTAB $77, STREND $79, CURLIN $81, TXTPTR $C6), so it
-works the same on our ROM and on a genuine one.
+(TXTTAB $73, VARTAB $75, ARYTAB $77, STREND $79, CURLIN $81, TXTPTR $C6, the
+CHRGET routine at $BF-$D6; BASIC reference section 4), so it works the same on
+our ROM and on a genuine one.
+
+A statement starts when the statement loop has made its break check (it writes
+$7F to the keyboard columns, DRA2 $A480, from BASIC's ROM) and its CHRGET call
+has returned: TXTPTR then points at the statement's first character and CURLIN
+names its line.
 """
 from __future__ import annotations
 
@@ -12,6 +19,10 @@ from dataclasses import dataclass
 from basic import floatmodel
 
 TXTTAB, VARTAB, ARYTAB, STREND, CURLIN, TXTPTR = 0x73, 0x75, 0x77, 0x79, 0x81, 0xC6
+CHRGET_FIRST, CHRGET_LAST = 0xBF, 0xD6
+DRA2, BREAK_CHECK_COLUMNS = 0xA480, 0x7F     # the break check's write: PA7 alone low
+MONITOR_START = 0xE000                       # the break check runs from BASIC's ROM, below the monitor
+DIRECT_MODE = 0xFF                           # CURLIN's hi byte while a direct line runs
 
 
 def list_line(number: int, body: bytes) -> str:
@@ -86,6 +97,22 @@ class BasicView:
 
     def listing(self, first: int = 0, last: int = 63999) -> list[str]:
         return [list_line(n, body) for n, _, body in self.lines() if first <= n <= last]
+
+    def line_number(self) -> int | None:
+        """CURLIN, or None in direct mode."""
+        cur = word(self.peek, CURLIN)
+        return None if cur >> 8 == DIRECT_MODE else cur
+
+    def at_line_start(self) -> bool:
+        """Whether TXTPTR is at the first statement of line CURLIN (only spaces before it)."""
+        cur, ptr = self.line_number(), word(self.peek, TXTPTR)
+        if cur is None:
+            return False
+        for number, addr, _body in self.lines():
+            if number == cur:
+                body = addr + 4
+                return body <= ptr and all(self.peek(a) == 0x20 for a in range(body, ptr))
+        return False
 
     def current(self) -> str:
         """The line being executed, with the statement at TXTPTR marked."""
@@ -201,97 +228,3 @@ class BasicView:
                 break
             a += size
         return 0
-
-    def evaluate(self, text: str):
-        """A simple expression of variables: numbers, names, A(I,J), + - * / ^, parentheses, strings."""
-        return _ExprParser(text, self).parse()
-
-
-class _ExprParser:
-    _TOKEN = re.compile(r"\s*(?:(\d+\.?\d*(?:E[-+]?\d+)?|\.\d+(?:E[-+]?\d+)?)|([A-Za-z][A-Za-z0-9]*[$%]?)"
-                        r"|(\"[^\"]*\")|(.))")
-
-    def __init__(self, text: str, view: BasicView) -> None:
-        self.tokens = []
-        for m in self._TOKEN.finditer(text.strip()):
-            num, name, string, op = m.groups()
-            if num is not None:
-                self.tokens.append(("num", float(num)))
-            elif name is not None:
-                self.tokens.append(("name", name.upper()))
-            elif string is not None:
-                self.tokens.append(("str", string[1:-1]))
-            elif op and op.strip():
-                self.tokens.append(("op", op))
-        self.i = 0
-        self.view = view
-
-    def _peek(self):
-        return self.tokens[self.i] if self.i < len(self.tokens) else ("end", None)
-
-    def _take(self):
-        t = self._peek()
-        self.i += 1
-        return t
-
-    def parse(self):
-        value = self._sum()
-        if self._peek()[0] != "end":
-            raise ValueError(f"unexpected {self._peek()[1]!r}")
-        return value
-
-    def _sum(self):
-        v = self._term()
-        while self._peek() in (("op", "+"), ("op", "-")):
-            op = self._take()[1]
-            w = self._term()
-            v = v + w if op == "+" else v - w
-        return v
-
-    def _term(self):
-        v = self._power()
-        while self._peek() in (("op", "*"), ("op", "/")):
-            op = self._take()[1]
-            w = self._power()
-            if op == "/" and w == 0:
-                raise ValueError("?/0: division by zero")
-            v = v * w if op == "*" else v / w
-        return v
-
-    def _power(self):
-        v = self._unary()
-        while self._peek() == ("op", "^"):
-            self._take()
-            v = v ** self._unary()
-        return v
-
-    def _unary(self):
-        if self._peek() == ("op", "-"):
-            self._take()
-            return -self._unary()
-        if self._peek() == ("op", "+"):
-            self._take()
-            return self._unary()
-        return self._atom()
-
-    def _atom(self):
-        kind, val = self._take()
-        if kind == "num" or kind == "str":
-            return val
-        if kind == "op" and val == "(":
-            v = self._sum()
-            if self._take() != ("op", ")"):
-                raise ValueError("missing )")
-            return v
-        if kind == "name":
-            if self._peek() == ("op", "("):
-                self._take()
-                subs = [int(self._sum())]
-                while self._peek() == ("op", ","):
-                    self._take()
-                    subs.append(int(self._sum()))
-                if self._take() != ("op", ")"):
-                    raise ValueError("missing )")
-                return self.view.lookup(val, subs)
-            return self.view.lookup(val)
-        raise ValueError(f"unexpected {val!r}")

@@ -1,7 +1,15 @@
-"""Disassembly with our ROMs' assembler labels, reading memory without side effects."""
+"""Disassembly with names, reading memory without side effects.
+
+Names come first from the genuine monitor's documented entry points and RAM
+(`aim65.firmware.entries`), which hold for our monitor and a genuine image alike,
+then from our ROMs' assembler maps; where both name an address the documented
+name is shown, and a documented name always means its genuine address.
+"""
 from __future__ import annotations
 
 from py65.devices.mpu6502 import MPU
+
+from aim65.firmware.entries import ENTRY_POINTS, MONITOR_RAM
 from py65.disassembler import Disassembler
 from py65.utils.addressing import AddressParser
 
@@ -31,14 +39,15 @@ class _PeekCPU:
 
 
 def usable_labels(labels: dict[str, int]) -> dict[str, int]:
-    """Labels worth showing in a listing: drop constants that happen to look like addresses."""
-    out = {}
+    """Labels worth showing in a listing: drop constants that happen to look like addresses.
+    The documented names come first and win."""
+    out = {**ENTRY_POINTS, **MONITOR_RAM}
     for name, addr in labels.items():
         if addr < 0x100 and name.upper().startswith(_CONSTANT_PREFIXES):
             continue
         if name.upper().endswith("LEN") and addr < 0x100:
             continue
-        out[name.upper()] = addr
+        out.setdefault(name.upper(), addr)
     return out
 
 
@@ -46,13 +55,19 @@ class Disasm:
     def __init__(self, peek, labels: dict[str, int]) -> None:
         self.labels = usable_labels(labels)
         self.by_addr: dict[int, str] = {}
+        for name, addr in {**ENTRY_POINTS, **MONITOR_RAM}.items():
+            self.by_addr.setdefault(addr, name)
         for name, addr in sorted(self.labels.items()):
             self.by_addr.setdefault(addr, name)
-        self._dis = Disassembler(_PeekCPU(peek), AddressParser(labels=self.labels))
+        shown = {name: addr for addr, name in self.by_addr.items()}     # one name per address
+        self._dis = Disassembler(_PeekCPU(peek), AddressParser(labels=shown))
 
     def one(self, pc: int) -> tuple[int, str]:
         """(length, text) of the instruction at pc."""
         return self._dis.instruction_at(pc)
+
+    def name_of(self, addr: int) -> str:
+        return self.by_addr.get(addr & 0xFFFF, "")
 
     def lines(self, start: int, count: int, peek) -> list[str]:
         out = []
