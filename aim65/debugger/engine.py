@@ -311,12 +311,15 @@ class Debugger:
         return registers_line(self.m.cpu)
 
     def _step_once(self) -> str | None:
+        """One instruction through Machine.step, recorded in the history (and the trace) if it ran."""
         m, cpu = self.m, self.m.cpu
         entry = (m.cycles, cpu.pc, cpu.a, cpu.x, cpu.y, cpu.sp, cpu.p)
-        self.history.append(entry)
-        if self.trace_file is not None:
-            self.trace_file.write(_history_line(entry, self.disasm) + "\n")
-        return m.step()
+        why = m.step()
+        if m.cycles != entry[0]:
+            self.history.append(entry)
+            if self.trace_file is not None:
+                self.trace_file.write(_history_line(entry, self.disasm) + "\n")
+        return why
 
     def _go(self, reason: str, max_cycles: int | None = None, steps: int | None = None) -> Stop:
         m = self.m

@@ -16,7 +16,9 @@ Names:
     @A, @C(2)                        a BASIC variable whose name is also a register or hex: `@` forces it
     leg, value, level                in a `catch` condition, the fields of the event
 
-Operators (C's precedence): `|| && ! == != < <= > >= | ^ & << >> + - * / ~`, unary `-`;
+Operators, loosest first: `||`, `&&`, `!`, the comparisons `== != < <= > >=`, `|`, `^`, `&`,
+`<< >>`, `+ -`, `* /`, unary `- ~`: comparisons bind looser than the bit operators, so
+`X & 1 == 0` is `(X & 1) == 0`;
 `=` and `<>` are read as `==` and `!=`, `and or not` as `&& || !`. Strings in quotes
 compare with BASIC strings (`N$ == "Y"`). Comparisons give 1 or 0.
 
@@ -126,7 +128,10 @@ def _arith(op: str, a, b):
     if op == "/":
         if b == 0:
             raise ExpressionError("division by zero")
-        return a // b if isinstance(a, int) and isinstance(b, int) else a / b
+        if isinstance(a, int) and isinstance(b, int):
+            quotient = abs(a) // abs(b)             # whole numbers: truncated toward 0, as in C
+            return quotient if (a < 0) == (b < 0) else -quotient
+        return a / b
     ia, ib = _int(a, op), _int(b, op)
     if op == "&":
         return ia & ib
