@@ -58,8 +58,11 @@ def test_percent_is_binary():
 # -- names ---------------------------------------------------------------------------------
 
 def test_registers():
-    assert [ev(r) for r in ("A", "X", "Y", "SP", "S", "PC", "P", "CYCLES")] == \
-        [0x41, 3, 0, 0xFD, 0xFD, 0xE97A, 0x83, 1234]
+    assert [ev(r) for r in ("A", "X", "Y", "SP", "PC", "P", "CYCLES")] == [0x41, 3, 0, 0xFD, 0xE97A, 0x83, 1234]
+
+
+def test_s_is_a_basic_variable_not_the_stack_pointer():
+    assert ev("S") == 0 and ev("K") == 3.0
 
 
 def test_register_names_in_any_case():

@@ -199,8 +199,9 @@ class BasicView:
         for aname, dims, _values in self.arrays():
             if aname == key:
                 if len(subscripts) != len(dims) or any(not 0 <= s < d for s, d in zip(subscripts, dims)):
-                    bounds = tuple(d - 1 for d in dims)
-                    raise ValueError(f"?BS: {name}{tuple(subscripts)} is outside DIM {bounds}")
+                    asked = ",".join(str(s) for s in subscripts)
+                    bounds = ",".join(str(d - 1) for d in dims)
+                    raise ValueError(f"?BS: {name}({asked}) is outside DIM {key}({bounds})")
                 index, mult = 0, 1
                 for s, d in zip(subscripts, dims):
                     index += s * mult

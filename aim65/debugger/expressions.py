@@ -6,7 +6,7 @@ with a decimal point (`2.5`, `10.`); `%1000001` is binary. Counts (`step 10`,
 `count 3`, cycle limits) and BASIC line numbers are read by `parse_count`, decimal.
 
 Names:
-    A X Y SP (or S) PC P CYCLES      the CPU's registers and the cycle counter
+    A X Y SP PC P CYCLES             the CPU's registers and the cycle counter
     P.N P.V P.B P.D P.I P.Z P.C      one flag of P (0 or 1)
     [addr]  w[addr]                  a byte, a 16-bit word (lo, hi) of memory, read without side effects
     OUTPUT, START ...                a label: the documented entry points, then our ROMs' labels
@@ -30,7 +30,7 @@ import re
 from dataclasses import dataclass, field
 
 FLAGS = {"N": 0x80, "V": 0x40, "B": 0x10, "D": 0x08, "I": 0x04, "Z": 0x02, "C": 0x01}
-REGISTERS = ("A", "X", "Y", "SP", "S", "PC", "P", "CYCLES")
+REGISTERS = ("A", "X", "Y", "SP", "PC", "P", "CYCLES")
 KEYWORDS = {"AND": "&&", "OR": "||", "NOT": "!"}
 DECIMAL_HOW = "41, $41 and 0x41 are all hex $41; decimal is written +65 (or 65.), binary %1000001"
 
@@ -346,7 +346,7 @@ def _register(name: str):
         return lambda c: c.cpu.x
     if name == "Y":
         return lambda c: c.cpu.y
-    if name in ("SP", "S"):
+    if name == "SP":
         return lambda c: c.cpu.sp
     if name == "PC":
         return lambda c: c.cpu.pc
