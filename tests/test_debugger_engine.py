@@ -397,3 +397,31 @@ def test_trace_writes_every_instruction(tmp_path):
     dbg.trace_to(None)
     lines = (tmp_path / "t.txt").read_text().splitlines()
     assert len(lines) == 9 and lines[-1].endswith("RTS") and " 0315 " in lines[-1]
+
+
+# -- documented entry points on a ROM without our labels -----------------------------------
+
+ENTRY_ROM = """
+    ldx #$ff
+    txs
+loop:
+    lda #$41
+    jsr OUTPUT_AT
+    jmp loop
+.advance $E97A
+OUTPUT_AT:
+    inx
+    rts
+"""
+
+
+def test_break_on_a_documented_entry_point_fires_on_any_rom():
+    from rigs import rom_config
+    m = Machine(rom_config(ENTRY_ROM))
+    dbg = Debugger(m)
+    bp = dbg.break_at(dbg.labels["OUTPUT"])
+    stop = dbg.cont(1000)
+    assert (stop.reason, stop.detail) == ("break", "#1 break $E97A (OUTPUT)  hits=1")
+    assert (m.cpu.a, m.cpu.sp) == (0x41, 0xFD)
+    dbg.cont(1000)
+    assert bp.hits == 2 and m.cpu.x == 0x00       # X went $FF -> $00 once INX ran
