@@ -24,7 +24,8 @@ def test_type_backslash_n_in_a_commands_file_types_return(tmp_path, capsys):
     code, lines, err = debug(tmp_path, capsys, "type RUN\\n\ncontinue\n", "--basic", "--load", str(program),
                              "--no-robot")
     assert (code, err) == (0, "")
-    assert lines[1:] == ["(aim65) type RUN\\n", "typed 4 keys", "(aim65) continue", "| RUN", "|  42 ", lines[-1]]
+    assert lines[1:] == ["(aim65) type RUN\\n", "typed 4 keys", "(aim65) continue", "| RUN", "|  42 ",
+                         lines[-1]]
     assert lines[-1].startswith("[keywait] PC=$EC43 ")
 
 
@@ -37,8 +38,9 @@ def test_a_script_echoes_each_command_and_skips_comments(tmp_path, capsys):
 def test_bad_commands_in_a_script_give_one_line_each_and_the_script_goes_on(tmp_path, capsys):
     code, lines, err = debug(tmp_path, capsys, "until\nstep -1\nbreak\n", "--no-robot")
     assert code == 0 and "Traceback" not in err
-    assert lines[1:] == ["(aim65) until", "error: until needs an address: until ADDR (e.g. until E97A or until "
-                         "OUTPUT)", "(aim65) step -1", "error: step must be 1 or more, not -1",
+    assert lines[1:] == ["(aim65) until",
+                         "error: until needs an address: until ADDR (e.g. until E97A or until OUTPUT)",
+                         "(aim65) step -1", "error: step must be 1 or more, not -1",
                          "(aim65) break", "no breakpoints, watches or catches"]
 
 

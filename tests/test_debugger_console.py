@@ -63,8 +63,8 @@ def test_next(con):
 
 
 def test_finish(con):
-    assert con("step 2", "finish").splitlines()[2:] == ["[finish] PC=$0305 cycles=23",
-                                                        "PC=0305 A=41 X=01 Y=00 SP=FD P=34 ..-B.I..   STA $0400"]
+    assert con("step 2", "finish").splitlines()[2:] == [
+        "[finish] PC=$0305 cycles=23", "PC=0305 A=41 X=01 Y=00 SP=FD P=34 ..-B.I..   STA $0400"]
 
 
 def test_until(con):
@@ -119,7 +119,8 @@ def test_disable_enable_ignore_delete(con):
 
 
 def test_catch_without_a_robot(con):
-    assert con("catch load") == "error: no peripheral reports events (run without --no-robot for the robot's)\n"
+    assert con("catch load") == \
+        "error: no peripheral reports events (run without --no-robot for the robot's)\n"
 
 
 # -- machine state ---------------------------------------------------------------------------

@@ -58,7 +58,8 @@ def test_percent_is_binary():
 # -- names ---------------------------------------------------------------------------------
 
 def test_registers():
-    assert [ev(r) for r in ("A", "X", "Y", "SP", "PC", "P", "CYCLES")] == [0x41, 3, 0, 0xFD, 0xE97A, 0x83, 1234]
+    assert [ev(r) for r in ("A", "X", "Y", "SP", "PC", "P", "CYCLES")] == \
+        [0x41, 3, 0, 0xFD, 0xE97A, 0x83, 1234]
 
 
 def test_s_is_a_basic_variable_not_the_stack_pointer():
@@ -120,7 +121,8 @@ def test_comparisons_bind_looser_than_bit_operators():
 
 
 def test_arithmetic_and_bits():
-    assert [ev(t) for t in ("7*3", "7/2", "-7/2", "7-9", "F0|0F", "FF^0F", "C0&A0", "1<<4", "80>>3", "~0")] == \
+    texts = ("7*3", "7/2", "-7/2", "7-9", "F0|0F", "FF^0F", "C0&A0", "1<<4", "80>>3", "~0")
+    assert [ev(t) for t in texts] == \
         [0x15, 3, -3, -2, 0xFF, 0xF0, 0x80, 0x10, 0x10, 0xFFFF]
 
 

@@ -93,6 +93,7 @@ class Console(cmd.Cmd):
         self._shown = len(self.m.transcript)
         self.quit = False
         self.live = False          # interact(): continue runs with the terminal attached
+        self._line_open = False    # a live continue left the terminal in mid-line
 
     # -- helpers -------------------------------------------------------------
 
@@ -259,7 +260,14 @@ class Console(cmd.Cmd):
     def do_continue(self, arg: str) -> None:
         args = arg.split()
         limit = parse_count(args[0], "the cycle limit") if args else None
-        self._report(self._continue_live(limit) if self.live else self.dbg.cont(limit))
+        if self.live:
+            self._line_open = False
+            stop = self._continue_live(limit)
+            if self._line_open:
+                self.say()                     # the report starts on a line of its own
+            self._report(stop)
+        else:
+            self._report(self.dbg.cont(limit))
 
     def _continue_live(self, max_cycles):
         """continue at a terminal: what the program prints appears as it runs, typed keys go
@@ -305,6 +313,7 @@ class Console(cmd.Cmd):
         if new:
             self.out.write(new.replace("\b", "\b \b"))
             self.out.flush()
+            self._line_open = not new.endswith("\n")
 
     def do_bstep(self, arg: str) -> None:
         self._report(self.dbg.bstep())

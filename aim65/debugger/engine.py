@@ -165,7 +165,8 @@ class Debugger:
         """Stop when BASIC line `line` starts (at its first statement)."""
         if not 0 <= line <= 63999:
             raise ValueError(f"a BASIC line number is 0..63999, not {line}")
-        point = LinePoint(self.points.new_id(), self.expression(condition), ignore=max(1, count) - 1, line=line)
+        point = LinePoint(self.points.new_id(), self.expression(condition), ignore=max(1, count) - 1,
+                          line=line)
         self.points.add(point)
         self._sync_hooks()
         return point
