@@ -24,6 +24,7 @@ def register(subparsers) -> None:
 def run(args) -> int:
     from aim65.debugger import Debugger
     from aim65.debugger.console import Console
+    from basic.debugview import BasicView
     from aim65.frontend import scripted
 
     commands = None
@@ -53,7 +54,7 @@ def run(args) -> int:
                 load_program(machine, program)
         if keys:
             machine.type(keys)
-        console = Console(Debugger(machine))
+        console = Console(Debugger(machine, basic=BasicView(machine.peek)))
         console.say(f"aim65 debugger: {console.dbg.registers_line()}   "
                     f"{console.dbg.disasm.one(machine.cpu.pc)[1]}   (help lists the commands)")
         console._shown = len(machine.transcript)

@@ -10,6 +10,7 @@ import io
 
 import pytest
 
+from basic.debugview import BasicView
 from aim65.debugger import Debugger
 from aim65.debugger.console import Console
 from basic.session import boot_basic, machine_with_basic
@@ -24,7 +25,7 @@ def session():
     """(machine, debugger, console, its output) with PROGRAM in memory, BASIC at its prompt."""
     m = machine_with_basic()
     boot_basic(m, program=PROGRAM)
-    dbg = Debugger(m)
+    dbg = Debugger(m, basic=BasicView(m.peek))
     out = io.StringIO()
     yield m, dbg, Console(dbg, out), out
     m.close()

@@ -10,6 +10,7 @@ import io
 import pytest
 
 from aim65.config import MachineConfig
+from basic.debugview import BasicView
 from aim65.debugger import Debugger
 from aim65.debugger.console import HELP, Console, typed_text
 from aim65.machine import Machine
@@ -33,7 +34,7 @@ def con():
             m.poke(addr + i, b)
     m.cpu.pc, m.cpu.sp = 0x0300, 0xFD
     out = io.StringIO()
-    console = Console(Debugger(m), out)
+    console = Console(Debugger(m, basic=BasicView(m.peek)), out)
 
     def run(*commands) -> str:
         out.seek(0)

@@ -9,6 +9,7 @@ from __future__ import annotations
 import pytest
 
 from aim65.config import MachineConfig
+from basic.debugview import BasicView
 from aim65.debugger import Debugger
 from aim65.machine import Machine
 
@@ -70,7 +71,7 @@ def program(code: dict, robot: bool = False, sp: int = 0xFD):
         for i, b in enumerate(data):
             m.poke(addr + i, b)
     m.cpu.pc, m.cpu.sp = ORIGIN, sp
-    return m, Debugger(m), m.cycles
+    return m, Debugger(m, basic=BasicView(m.peek)), m.cycles
 
 
 def state(m, c0):
@@ -418,7 +419,7 @@ OUTPUT_AT:
 def test_break_on_a_documented_entry_point_fires_on_any_rom():
     from rigs import rom_config
     m = Machine(rom_config(ENTRY_ROM))
-    dbg = Debugger(m)
+    dbg = Debugger(m, basic=BasicView(m.peek))
     bp = dbg.break_at(dbg.labels["OUTPUT"])
     stop = dbg.cont(1000)
     assert (stop.reason, stop.detail) == ("break", "#1 break $E97A (OUTPUT)  hits=1")

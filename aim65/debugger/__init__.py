@@ -13,7 +13,7 @@ engine.py       run control: step, next, finish, until, continue, bstep
 disasm.py       disassembly with the documented names and our ROMs' labels
 registers.py    the CPU registers shown and set
 memory.py       memory dumps and fills, what decodes at an address
-basicview.py    BASIC's program, current line and variables read from RAM
+(basic/debugview.py: the BASIC view, BASIC's program, current line and variables read from RAM)
 console.py      the command prompt (cmd.Cmd): commands, help, completion
 """
 from aim65.debugger.checkpoints import Checkpoint, EventPoint, LinePoint

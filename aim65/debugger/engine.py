@@ -12,7 +12,7 @@ instruction; each thing that can stop a run is noticed where it happens:
   cycle))`, the robot's register loads and PB4);
 - a BASIC statement start (`bline`, `bstep`) through a store watch on the break
   check's write to DRA2, after which the few instructions up to the return from
-  CHRGET are stepped (basicview.py says why that is a statement start);
+  CHRGET are stepped (basic/debugview.py says why that is a statement start);
 - `finish` through a load watch on the stack above the current frame: the RTS
   or RTI that pops it is the return.
 
@@ -29,13 +29,15 @@ from collections import deque
 from dataclasses import dataclass
 
 from aim65.debugger import memory
-from aim65.debugger.basicview import (BREAK_CHECK_COLUMNS, CHRGET_FIRST, CHRGET_LAST, DRA2, MONITOR_START,
-                                      BasicView)
 from aim65.debugger.checkpoints import Checkpoint, EventPoint, LinePoint, Point, PointTable
 from aim65.debugger.disasm import Disasm
 from aim65.debugger.expressions import Context, Expression, ExpressionError
 from aim65.debugger.registers import registers_line
 from aim65.devices.via6522 import REGISTER_NAMES
+from aim65.firmware.entries import MONITOR_ROM_START as MONITOR_START
+from aim65.typist import BREAK_COLUMNS as BREAK_CHECK_COLUMNS
+
+DRA2 = 0xA480                  # the RIOT's keyboard columns: BASIC's break check writes $7F here
 
 OPCODE_JSR = 0x20
 STACK = 0x0100
@@ -68,13 +70,26 @@ def register_offset(name: str) -> int:
     raise ValueError(f"unknown VIA register {name!r}: one of {' '.join(REGISTER_NAMES)}")
 
 
+class NoBasic:
+    """Stands in for the BASIC view when none is given: BASIC commands say so."""
+
+    CHRGET_FIRST = CHRGET_LAST = -1
+
+    def __getattr__(self, name):
+        def refuse(*args, **kwargs):
+            raise ValueError("the BASIC view is not attached (aim65 debug attaches it)")
+        return refuse
+
+
 class Debugger:
-    def __init__(self, machine, history_size: int = 256) -> None:
+    def __init__(self, machine, basic=None, history_size: int = 256) -> None:
+        """basic: the BASIC view (basic/debugview.py BasicView) for bline, bstep, line, list,
+        vars and BASIC variables in expressions; None leaves those out."""
         self.m = machine
         self.points = PointTable()
         self.disasm = Disasm(machine.peek, machine.labels)
         self.labels = self.disasm.labels
-        self.basic = BasicView(machine.peek)
+        self.basic = basic if basic is not None else NoBasic()
         self.history: deque = deque(maxlen=history_size)
         self.trace_file = None
         self.robot = machine.peripherals.get("robot")
@@ -414,7 +429,7 @@ class Debugger:
 
     def _statement_step(self) -> Stop | None:
         pc = self.m.cpu.pc
-        in_chrget = CHRGET_FIRST <= pc <= CHRGET_LAST
+        in_chrget = self.basic.CHRGET_FIRST <= pc <= self.basic.CHRGET_LAST
         self._statement_steps += 1
         if self._statement == 1:
             if in_chrget:

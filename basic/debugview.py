@@ -17,16 +17,14 @@ import re
 from dataclasses import dataclass
 
 from basic import floatmodel
+from basic.lister import list_line as lister_line
+from basic.zeropage import ARYTAB, CHRGET, CURLIN, STREND, TXTPTR, TXTTAB, VARTAB
 
-TXTTAB, VARTAB, ARYTAB, STREND, CURLIN, TXTPTR = 0x73, 0x75, 0x77, 0x79, 0x81, 0xC6
-CHRGET_FIRST, CHRGET_LAST = 0xBF, 0xD6
-DRA2, BREAK_CHECK_COLUMNS = 0xA480, 0x7F     # the break check's write: PA7 alone low
-MONITOR_START = 0xE000                       # the break check runs from BASIC's ROM, below the monitor
+CHRGET_FIRST, CHRGET_LAST = CHRGET, CHRGET + 23     # the 24-byte CHRGET routine in page zero
 DIRECT_MODE = 0xFF                           # CURLIN's hi byte while a direct line runs
 
 
 def list_line(number: int, body: bytes) -> str:
-    from basic.lister import list_line as lister_line
     return lister_line(number, body)
 
 
