@@ -201,16 +201,6 @@ def test_run_from_line():
     assert session("10 STOP\n20 STOP\nRUN 20\n") == "10 STOP\n20 STOP\nRUN 20\n\n BREAK IN  20\n"
 
 
-def gosub_chain(depth: int) -> str:
-    lines = "".join(f"{n} GOSUB {n + 1}\n" for n in range(1, depth + 1))
-    return lines + f"{depth + 1} STOP\nRUN\n"
-
-
-def test_24_nested_gosubs_work_25th_is_out_of_memory():
-    assert session(gosub_chain(24)).endswith("RUN\n\n BREAK IN  25\n")
-    assert session(gosub_chain(25)).endswith("RUN\n\n?OM ERROR IN  25\n")
-
-
 def test_gosub_return_and_return_without_gosub():
     out = session("10 GOSUB 100:GOSUB 100:STOP:END\n100 RETURN\nRUN\nCONT\n")
     assert out.endswith("RUN\n\n BREAK IN  10\nCONT\n\n")
@@ -261,10 +251,14 @@ def test_line_length_limit_rings_the_bell():
     assert out == kept + "\x07" * (len(text) - 71) + "\n" + "LIST\n\n " + kept + "\n"
 
 
-def test_ctrl_o_suppresses_output():
+def test_ctrl_o_suppresses_output_until_the_next_prompt():
+    # as the genuine ROM does (../shared/conformance/fuzz_09, 11, 13, 31, 71): output is
+    # off from the CTRL-O on, through the line's run, until the prompt that follows it
+    # (a stored line has none); a second CTRL-O turns it back on and is echoed
     out = session("\x0f10 REM X\nLIST\n\x0fLIST\n")
-    # output is off from the CTRL-O on; the second CTRL-O (echoed) turns it back on
-    assert out == "\x0fLIST\n\n 10 REM X\n"
+    assert out == "\n\n"
+    out = session("PRINT 3\x0f\nPRINT \x0f4\x0f\n")
+    assert out == "PRINT 3\nPRINT \x0f\n 4 \n\n"
 
 
 def test_save_lists_to_the_output_device():
@@ -279,17 +273,6 @@ def test_load_merges_lines_until_ctrl_z():
 
 
 # ---- FOR/NEXT, IF, ON (needs the evaluator and the float core) ---------------
-
-def for_chain(depth: int) -> str:
-    names = "ABCDEFGHIJK"
-    lines = "".join(f"{10 * (n + 1)} FOR {names[n]}=1 TO 1\n" for n in range(depth))
-    return lines + f"{10 * (depth + 1)} STOP\nRUN\n"
-
-
-def test_9_nested_fors_work_10th_is_out_of_memory():
-    assert session(for_chain(9)).endswith("RUN\n\n BREAK IN  100\n")
-    assert session(for_chain(10)).endswith("RUN\n\n?OM ERROR IN  100\n")
-
 
 def test_20_nested_parentheses_inside_deep_loops():
     expr = "(" * 20 + "7" + ")" * 20
@@ -308,7 +291,10 @@ def test_for_next_semantics():
 def test_for_needs_a_simple_real_variable():
     assert session("FOR I%=1 TO 2\n").endswith("?SN ERROR\n")
     assert session("FOR I(0)=1 TO 2\n").endswith("?SN ERROR\n")
-    assert session("FOR A$=\"X\" TO 2\n").endswith("?SN ERROR\n")
+    # a string variable: the genuine ROM's LET stores the value, FOR wants a number after TO
+    assert session("FOR A$=\"X\" TO 2\n").endswith("?TM ERROR\n")
+    assert session("FOR A$=\"X\"\n").endswith("?SN ERROR\n")
+    assert session("FOR A$=1 TO 2\n").endswith("?TM ERROR\n")
 
 
 def test_next_in_a_loop_inside_a_gosub_and_return_drops_it():

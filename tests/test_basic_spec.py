@@ -385,15 +385,18 @@ def test_for_next_steps_and_exit_values():
            ("FOR I=1 TO \"A\"", E("TM")), ("FOR I=1 TO 2 STEP 1:NEXT I,J", E("NF"))])
 
 
-def test_nine_for_levels_work():
+def test_nine_for_levels_work_and_a_tenth_leaves_no_room_for_print():
+    # the genuine ROM's limits (tests/test_basic_stack.py): a 10th FOR still fits, but
+    # then the PRINT's expression fails the free-stack test (../shared/conformance/fuzz_05)
     check([("10 FOR A=1 TO 1:FOR B=1 TO 1:FOR C=1 TO 1:FOR D=1 TO 1:FOR E=1 TO 1", ""),
            ("20 FOR F=1 TO 1:FOR G=1 TO 1:FOR H=1 TO 1:FOR I=1 TO 2", ""),
            ("30 PRINT I;:NEXT I,H,G,F,E,D,C,B,A:PRINT A", ""),
-           ("RUN", D(nums(1, 2, 2))), ("25 FOR J=1 TO 1", ""), ("RUN", E("OM", 25))])
+           ("RUN", D(nums(1, 2, 2))), ("25 FOR J=1 TO 1", ""), ("RUN", E("OM", 30))])
 
 
-def test_gosub_limit_counts_24():
-    check([("10 N=N+1:GOSUB 10", ""), ("RUN", E("OM", 10)), ("PRINT N", D(nums(25)))])
+def test_gosub_recursion_counts_24():
+    # level 24's N=N+1 is the first check to fail (tests/test_basic_stack.py)
+    check([("10 N=N+1:GOSUB 10", ""), ("RUN", E("OM", 10)), ("PRINT N", D(nums(24)))])
 
 
 def test_gosub_return_with_for_frames():
