@@ -181,3 +181,41 @@ def test_get_does_not_wait_and_is_program_only():
 def test_input_needs_semicolon_after_prompt_and_direct_mode_is_illegal():
     got = answers('10 INPUT "X",A\nRUN\nINPUT A\nDEF FNA(X)=1')
     assert got == ["?SN ERROR IN  10", "?ID ERROR", "?ID ERROR"]
+
+
+# ---- the genuine ROM's item loop and error order (issue 17) -------------------------------
+
+def test_empty_fields_count_in_data_and_replies():
+    # a field after a trailing ',' is an empty one (0 or ""), not the next DATA statement
+    prog = '10 DATA ,\n20 READ A,A$\n30 DATA -,"A:B\n40 READ B$,C$\n50 PRINT A;"|"A$"|"B$"|"C$\nRUN'
+    assert answers(prog) == [' 0 ||-|A:B']
+    got = run('10 INPUT X$,S$\n20 PRINT "|"X$"|"S$"|"\nRUN\n,')
+    assert [ln for ln in got if ln][-2:] == ["? ,", "|||"]
+
+
+def test_extra_ignored_is_what_the_reply_has_left():
+    # the pointer stays at the ',' after the last field read: ",": one empty field, then more
+    got = run('10 INPUT "";D(2)\n20 PRINT D(2)\nRUN\n,')
+    assert [ln for ln in got if ln][-3:] == ["? ,", "?EXTRA IGNORED", " 0 "]
+    # a ';' after the list is ?SN before the rest of the reply is looked at
+    got = run('10 INPUT A;\nRUN\n1,2')
+    assert [ln for ln in got if ln][-2:] == ["? 1,2", "?SN ERROR IN  10"]
+
+
+def test_a_bad_number_keeps_what_was_parsed():
+    assert answers('10 DATA 2-\n20 READ A\nRUN\nPRINT A') == ["?SN ERROR IN  10", " 2 "]
+    got = run('10 INPUT A\nRUN\n7-\n\nPRINT A')
+    assert [ln for ln in got if ln][-4:] == ["?REDO FROM START", "? ", "PRINT A", " 7 "]
+
+
+def test_fn_makes_its_entry_and_evaluates_the_argument_first():
+    assert answers("PRINT FNZ") == ["?SN ERROR"]
+    assert answers("10 X=FNB(1/0)\nRUN") == ["?/0 ERROR IN  10"]
+    # the entry of the undefined FN is made (7 bytes) before ?UF
+    assert answers("10 X=FNB(1)\nRUN\nPRINT PEEK(119)-PEEK(117)") == ["?UF ERROR IN  10", " 14 "]
+
+
+def test_substring_functions_want_the_comma_before_the_type():
+    for fn in ("MID$", "LEFT$", "RIGHT$"):
+        assert answers(f"PRINT {fn}(5") == ["?SN ERROR"]
+        assert answers(f"PRINT {fn}(5,1)") == ["?TM ERROR"]
