@@ -4,8 +4,8 @@
 $BF, and offers fac/arg pokes and peeks plus `call(label)`, which runs a routine
 until it returns, or raises the BASIC error (OVERR, DZERR, FCERR) it jumps to.
 
-`standalone_rom()` assembles only part C (with tiny stubs for the error entries,
-OUTDO, PRMSG and CHRGET) so the float core can be tested while other parts are broken.
+`standalone_rom()` assembles only the float core (with tiny stubs for the error entries,
+OUTDO, PRMSG and CHRGET) so it can be tested while the rest does not assemble.
 OUTDO is trapped (its characters collected in `output`), so the monitor is not needed.
 """
 from __future__ import annotations
@@ -20,8 +20,8 @@ from aim65.rombuild import Rom, assemble
 from basic import floatmodel as fm
 
 SRC = Path(__file__).resolve().parent / "src"
-PART_C_FILES = ["floatcore.oph", "floatmuldiv.oph", "floatcompare.oph", "floatconv.oph",
-                "fin.oph", "fout.oph", "floatconst.oph"]
+FLOAT_CORE_FILES = ["floatcore.oph", "floatmuldiv.oph", "floatmulbits.oph", "floatcompare.oph",
+                    "floatconv.oph", "fin.oph", "fout.oph", "floatconst.oph"]
 STUBS = """
 OVERR:  brk
 DZERR:  brk
@@ -69,10 +69,10 @@ def standalone_rom() -> Rom:
     with tempfile.TemporaryDirectory() as tmp:
         d = Path(tmp)
         (d / "zeropage.oph").write_text((SRC / "zeropage.oph").read_text())
-        for name in PART_C_FILES:
+        for name in FLOAT_CORE_FILES:
             (d / name).write_text((SRC / name).read_text())
         main = ['.include "zeropage.oph"', ".org $B000"]
-        main += [f'.include "{n}"' for n in PART_C_FILES]
+        main += [f'.include "{n}"' for n in FLOAT_CORE_FILES]
         main += [STUBS, ".advance $D000"]
         (d / "floattest.oph").write_text("\n".join(main) + "\n")
         return assemble(d, "floattest.oph", 0xB000, 0x2000, "floatcore-test")

@@ -1,8 +1,8 @@
 """Bit-exact Python model of AIM 65 BASIC V1.1's 5-byte floating point.
 
 Written from ../shared/reference/aim65-basic-math.md (sections 1-9). It is the
-oracle our 6502 routines are tested against, and part D builds its function
-models on it.
+oracle our 6502 routines are tested against; the function models
+(floatmodel_funcs.py) are built on it.
 
 Values are `Fac` objects: the unpacked accumulator FAC (exponent, 32-bit
 mantissa, extension byte, sign). ARG is a `Fac` with ext = 0. A zero has e = 0;

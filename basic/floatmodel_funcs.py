@@ -1,4 +1,4 @@
-"""Bit-exact Python model of the float package's functions (part D).
+"""Bit-exact Python model of the float package's functions (LOG, EXP, ^, SQR, SIN, COS, TAN, RND).
 
 POLY, ODD, LOG, EXP, ^ (FPWRT), SQR, SIN, COS, TAN and RND of AIM 65 BASIC V1.1,
 written from ../shared/reference/aim65-basic-math.md section 10 on top of the core

@@ -1,6 +1,6 @@
 """Cycle profiler for our BASIC: where do a program's emulated 6502 cycles go?
 
-    python -m basic.profile /work/shared/bench/bm3.bas [--top 25] [--fine] [--src DIR]
+    python -m basic.profile ../shared/bench/bm3.bas [--top 25] [--fine] [--src DIR]
 
 The program is typed into the ROM on basic/trapharness.py's TrapHarness and RUN.
 The measured window is the one of benchmarks/basic_cycles.py: it starts when BASIC
@@ -24,13 +24,13 @@ from pathlib import Path
 
 from aim65.rombuild import _source_hash, assemble, cache_dir
 from basic.build import ORIGIN, SIZE
-from basic.size import PARTS
+from basic.size import SUBSYSTEMS
 from basic.trapharness import WindowHarness
 
 SRC = Path(__file__).resolve().parent / "src"
 ZP_CODE = {"CHRGET": (0xBF, 0xC5), "CHRGOT": (0xC5, 0xD7)}
-# source file -> part, from the one table of parts (basic/size.py)
-PART = {stem + ".oph": part for part, stems in PARTS.items() for stem in stems}
+# source file -> subsystem, from the one table (basic/size.py)
+SUBSYSTEM = {stem + ".oph": name for name, stems in SUBSYSTEMS.items() for stem in stems}
 
 
 @dataclass
@@ -53,10 +53,10 @@ class Profile:
     by_file: dict[str, int] = field(default_factory=dict)
     edges: dict[tuple[str, str], int] = field(default_factory=dict)    # (caller, callee) -> JSRs
 
-    def by_part(self) -> dict[str, int]:
+    def by_subsystem(self) -> dict[str, int]:
         out: dict[str, int] = {}
         for f, c in self.by_file.items():
-            p = PART.get(f, "-")
+            p = SUBSYSTEM.get(f, "-")
             out[p] = out.get(p, 0) + c
         return out
 
@@ -254,8 +254,8 @@ def report(p: Profile, top: int = 25, callers: int = 0) -> str:
             rows.append(f"  {r.name} called from: " + ", ".join(f"{c} {k:,}" for k, c in who[:8]))
     rows.append("by file: " + ", ".join(f"{f} {100 * c / t:.1f}%"
                                         for f, c in sorted(p.by_file.items(), key=lambda kv: -kv[1])))
-    rows.append("by part: " + ", ".join(f"{k} {100 * c / t:.1f}%"
-                                        for k, c in sorted(p.by_part().items(), key=lambda kv: -kv[1])))
+    rows.append("by subsystem: " + ", ".join(f"{k} {100 * c / t:.1f}%"
+                                             for k, c in sorted(p.by_subsystem().items(), key=lambda kv: -kv[1])))
     return "\n".join(rows)
 
 

@@ -1,10 +1,16 @@
-"""Size of each BASIC source file and part in the assembled ROM (it works even if the code outgrows 8 KiB).
+"""Size of each BASIC source file in the assembled ROM, and the room left between the fixed entries.
 
     python -m basic.size
+
+The ROM is the genuine 8 KiB at $B000-$CFFF. basic.oph puts a JMP stub at each of its
+fixed addresses ($B27F, $BEFE, $BF87, $C0D1, $CEA3) and includes the files between two
+stubs in the order given there, so each stretch between two stubs must hold its files:
+the table shows what is left in each (works even if the code outgrows a stretch or 8 KiB).
 """
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -13,15 +19,19 @@ from pathlib import Path
 from aim65.rombuild import OPHIS_SHIM
 
 SRC = Path(__file__).resolve().parent / "src"
-PARTS = {
-    "A": ["header", "tokens", "coldstart", "chrget", "output", "lineinput", "crunch", "program", "list",
-          "statements", "flow", "fornext", "memory", "loadsave", "errors", "stubs"],
-    "B": ["eval", "variables", "strings", "garbage", "print", "input", "let", "deffn", "functions",
-          "strfuncs"],
-    "C": ["floatcore", "floatmuldiv", "floatcompare", "floatconv", "fin", "fout", "floatconst"],
-    "D": ["polynomial", "logexp", "power", "trig", "rnd"],
+ROM_START, ROM_END = 0xB000, 0xD000
+STUB = 3                                        # each fixed entry is a 3-byte JMP
+# the source files by subsystem (the profiler sums its cycles the same way)
+SUBSYSTEMS = {
+    "program and control": ["header", "tokens", "coldstart", "chrget", "output", "lineinput",
+                            "crunch", "program", "list", "statements", "flow", "fornext", "memory",
+                            "loadsave", "errors", "stubs"],
+    "values": ["eval", "variables", "strings", "garbage", "print", "input", "let", "deffn",
+               "functions", "strfuncs"],
+    "float core": ["floatcore", "floatmuldiv", "floatmulbits", "floatcompare", "floatconv", "fin",
+                   "fout", "floatconst"],
+    "float functions": ["polynomial", "logexp", "power", "trig", "rnd"],
 }
-BUDGET = {"A": 2650, "B": 3200, "C": 1580, "D": 740}   # sum 8170 of the 8192
 
 
 def measure() -> tuple[dict[str, int], int]:
@@ -47,9 +57,9 @@ def measure() -> tuple[dict[str, int], int]:
                 addr, name, where = int(p[0][1:], 16), p[1], p[2].split(":")[0]
                 if name.upper() == "_ROM_END":
                     end = addr
-                elif where == main_file.name and addr >= 0xB000:
+                elif where == main_file.name and addr >= ROM_START:
                     starts[f"stub {name}"] = addr       # basic.oph's JMP stubs at the fixed addresses
-                elif addr >= 0xB000 and not where.startswith("zeropage"):
+                elif addr >= ROM_START and not where.startswith("zeropage"):
                     stem = where.removesuffix(".oph")
                     starts[stem] = min(starts.get(stem, 0xFFFF), addr)
         finally:
@@ -60,7 +70,21 @@ def measure() -> tuple[dict[str, int], int]:
         hi = order[i + 1][1] if i + 1 < len(order) else end
         key = "stubs" if stem.startswith("stub ") else stem
         sizes[key] = sizes.get(key, 0) + hi - lo
-    return sizes, end - 0xB000
+    return sizes, end - ROM_START
+
+
+def stretches() -> list[tuple[int, int, list[str]]]:
+    """(first address, end address, files) of each stretch basic.oph fills between the stubs."""
+    out, files, start = [], [], ROM_START
+    for line in (SRC / "basic.oph").read_text().splitlines():
+        if m := re.match(r'\s*\.include "(\w+)\.oph"', line):
+            if m.group(1) != "zeropage":
+                files.append(m.group(1))
+        elif m := re.match(r"\s*\.advance \$(\w+)", line):
+            end = int(m.group(1), 16)
+            out.append((start, end, files))
+            files, start = [], end + STUB
+    return out
 
 
 def main() -> int:
@@ -69,17 +93,16 @@ def main() -> int:
     except RuntimeError as exc:
         print(exc)
         return 1
-    for part, stems in PARTS.items():
-        got = sum(sizes.get(s, 0) for s in stems)
-        flag = "OVER" if got > BUDGET[part] else "ok"
-        print(f"part {part}: {got:5d} bytes (budget {BUDGET[part]}) {flag}")
-        for s in stems:
-            if s in sizes:
-                print(f"    {s:<14}{sizes[s]:5d}")
-    others = {s: n for s, n in sizes.items() if not any(s in v for v in PARTS.values())}
-    for s, n in others.items():
-        print(f"    (other) {s:<10}{n:5d}")
-    print(f"total {total} bytes of 8192 ({'OVER by ' + str(total - 8192) if total > 8192 else 'fits'})")
+    for start, end, files in stretches():
+        used = sum(sizes.get(f, 0) for f in files)
+        flag = "OVER" if used > end - start else "free"
+        print(f"${start:04X}-${end - 1:04X}: {used:5d} of {end - start:5d} bytes, {end - start - used:4d} {flag}")
+        for f in files:
+            print(f"    {f:<14}{sizes.get(f, 0):5d}")
+    for name, stems in SUBSYSTEMS.items():
+        print(f"{name}: {sum(sizes.get(s, 0) for s in stems)} bytes")
+    print(f"total {total} bytes of {ROM_END - ROM_START} "
+          f"({'OVER by ' + str(total - 0x2000) if total > 0x2000 else f'{0x2000 - total} free'})")
     return 0
 
 

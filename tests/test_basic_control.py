@@ -1,4 +1,4 @@
-"""Part A of our BASIC (program and control), through the trap harness.
+"""Our BASIC's program and control statements, line editor and cold start, through the trap harness.
 
 The expected transcripts are derived from aim65-basic.md (sections 2-8 and
 11-15); the harness writes CR as a newline and PSLS as a backspace.

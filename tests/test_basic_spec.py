@@ -1,4 +1,4 @@
-"""QA of our BASIC against its specification, through the whole machine.
+"""Our BASIC against its specification, through the whole machine.
 
 Every case types keys into BASIC from its cold start (`run_case`) and compares the whole
 transcript with text derived by hand from ../shared/reference/aim65-basic.md and
@@ -7,9 +7,8 @@ are only a sample; these cases use other values and programs for the same rules.
 
 Transcript format (as in the conformance folder): CR is a newline, a PSLS rubout is '\\b'.
 A case is a list of steps (typed line, what follows its echo) or (typed, echo, output).
-Genuine BASIC bugs are listed in basic/src/KNOWN_BUGS.md and marked xfail(strict).
 
-AIM65_QA_BASIC_SRC=<dir> runs the cases on a BASIC assembled from another source folder.
+AIM65_BASIC_SRC=<dir> runs the cases on a BASIC assembled from another source folder.
 Typing costs about 9 ms of CPU per key (the monitor's debounce), so the cases are grouped and
 kept short: the file needs about 25 s of CPU time.
 """
@@ -23,18 +22,14 @@ import pytest
 
 from aim65.frontend.scripted import run_case
 
-if os.environ.get("AIM65_QA_BASIC_SRC"):
+if os.environ.get("AIM65_BASIC_SRC"):
     import basic.build as _build
     from aim65.rombuild import assemble
 
-    _rom = assemble(Path(os.environ["AIM65_QA_BASIC_SRC"]), "basic.oph", _build.ORIGIN, _build.SIZE, "basic")
+    _rom = assemble(Path(os.environ["AIM65_BASIC_SRC"]), "basic.oph", _build.ORIGIN, _build.SIZE, "basic")
     _build.basic_rom = lambda: _rom
 
 MAX_CYCLES = 60_000_000
-
-
-def bug(title: str):
-    return pytest.mark.xfail(strict=True, reason=f"KNOWN_BUGS.md: {title}")
 
 
 def header(mem: str = "", width: str = "", free: int = 3566) -> str:

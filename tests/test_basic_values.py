@@ -1,4 +1,4 @@
-"""Part B of our BASIC (values): evaluator, variables, arrays, strings, PRINT/INPUT/READ, DEF FN.
+"""Values in our BASIC: evaluator, variables, arrays, strings, PRINT/INPUT/READ, DEF FN.
 
 Each test types BASIC lines into our ROM on the trap harness (a bare py65 with the
 monitor entry points trapped) and checks what BASIC prints, often PEEKing at the

@@ -1,7 +1,7 @@
-"""Our 6502 float core (part C) against the Python model, over random values.
+"""Our 6502 float core against the Python model, over random values.
 
 The routines are called directly on py65 (basic/floatharness.py). The ROM is
-the whole BASIC ROM when it assembles, else part C alone with stubs.
+the whole BASIC ROM when it assembles, else the float core alone with stubs.
 """
 from __future__ import annotations
 
