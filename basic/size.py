@@ -16,7 +16,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from aim65.rombuild import OPHIS_SHIM
+from aim65.firmware.assemble import OPHIS_SHIM
 
 SRC = Path(__file__).resolve().parent / "src"
 ROM_START, ROM_END = 0xB000, 0xD000

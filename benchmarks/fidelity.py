@@ -14,8 +14,9 @@ import time
 
 import numpy as np
 
-from aim65.fidelity import FAST_PPS, compare, special_poses, vertical_pose_for, workspace_poses
-from aim65.thesis import LEG_NAMES, ThesisRun
+from thesis.fidelity import FAST_PPS, compare, special_poses, vertical_pose_for, workspace_poses
+from peripherals.kinematics import LEG_NAMES
+from thesis.session import ThesisRun
 from peripherals import kinematics
 
 DEMOS = [

@@ -20,11 +20,11 @@ from pathlib import Path
 
 import pytest
 
-from aim65.frontend.scripted import run_case
+from basic.session import run_case
 
 if os.environ.get("AIM65_BASIC_SRC"):
     import basic.build as _build
-    from aim65.rombuild import assemble
+    from aim65.firmware.assemble import assemble
 
     _rom = assemble(Path(os.environ["AIM65_BASIC_SRC"]), "basic.oph", _build.ORIGIN, _build.SIZE, "basic")
     _build.basic_rom = lambda: _rom

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from aim65 import loader
-from aim65.cli import main
+from basic import loader
+from cli.main import main
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -104,17 +104,18 @@ def test_missing_tape_folder_is_exit_2(capsysbinary, tmp_path, empty_rom, keys):
 
 
 def test_python_dash_m_and_stdin_keys(empty_rom):
-    proc = subprocess.run([sys.executable, "-m", "aim65", "monitor", "--no-robot", "--basic-rom", empty_rom,
+    proc = subprocess.run([sys.executable, "-m", "cli", "monitor", "--no-robot", "--basic-rom", empty_rom,
                            "--keys", "-"], input=b"", capture_output=True, timeout=60, cwd=REPO)
     assert proc.returncode == 0, proc.stderr
     assert b"ROCKWELL AIM 65" in proc.stdout
 
 
 def test_load_program_sets_the_genuine_pointers():
-    from machine_rigs import EMPTY_BASIC, KEY_ECHO, assemble_monitor
+    from rigs import KEY_ECHO, assemble_monitor
 
+    from aim65.config import MachineConfig
     from aim65.machine import Machine
-    m = Machine(basic_rom=EMPTY_BASIC, monitor_rom=assemble_monitor(KEY_ECHO))
+    m = Machine(MachineConfig().with_rom('Z23+Z22', assemble_monitor(KEY_ECHO)))
     m.poke(0x73, 0x12)
     m.poke(0x74, 0x02)                                   # TXTTAB = $0212
     end = loader.load_program(m, "20 X=2\n10 PRINT X\n")
@@ -148,7 +149,7 @@ class PtySession:
         self.pid, self.fd = pty.fork()
         if self.pid == 0:                               # the child: the interactive aim65
             os.chdir(REPO)
-            os.execv(sys.executable, [sys.executable, "-m", "aim65", *argv])
+            os.execv(sys.executable, [sys.executable, "-m", "cli", *argv])
         self.out = b""
 
     def read_until(self, marker, timeout=60.0):

@@ -1,8 +1,8 @@
 """The 6532 RIOT model: RAM, ports, interval timer, PA7 edge detect, IRQ line."""
 import pytest
-from chip_rigs import at, chip_rig
+from rigs import at, chip_rig
 
-from aim65.riot6532 import RIOT6532
+from aim65.devices.riot6532 import RIOT6532
 
 
 @pytest.fixture
