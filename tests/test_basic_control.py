@@ -57,6 +57,21 @@ def test_cold_start_width_out_of_range_asks_again():
     assert out.startswith("\nMEMORY SIZE? \nWIDTH? 10\nWIDTH? 300\nWIDTH? 30\n\n 3566 BYTES FREE")
 
 
+def test_cold_start_replies_as_the_genuine_rom_takes_them():
+    # MEMORY SIZE?: a number with anything after it is ?SN; memory must end above TXTTAB
+    # ($0212 = 530), else ?OM once WIDTH? is answered, and the dialogue starts again
+    assert run("530\n\n531\n\n") == ("\nMEMORY SIZE? 530\nWIDTH? \n\n?OM ERROR"
+                                       "\nMEMORY SIZE? 531\nWIDTH? \n\n 1 BYTES FREE\n\n"
+                                       "  AIM 65 BASIC V1.1\n\n")
+    assert run("40.\n").startswith("\nMEMORY SIZE? 40.\n\n?SN ERROR\nMEMORY SIZE? ")
+    # WIDTH?: the number the reply starts with (17X is 17; +20 and 1.6E1 are asked again)
+    out = run("\n+20\n1.6E1\n17X\n")
+    assert out.startswith("\nMEMORY SIZE? \nWIDTH? +20\nWIDTH? 1.6E1\nWIDTH? 17X\n\n 3566 BYTES FREE")
+    h = TrapHarness(basic_rom().image, 4, "\n20 X\n")
+    h.run(5_000_000)
+    assert h.mem[0x12] == 20 and h.mem[0x13] == 20
+
+
 def test_cold_start_page_zero_setup():
     h = harness_after("")
     m = h.mem
