@@ -127,6 +127,11 @@ def genuine_om(statement: str, fors: int = 0, gosubs: int = 0, fn_body: str | No
             model.expression(statement[3:statement.index(" THEN")], sp)
         elif statement.startswith("X="):
             model.expression(statement[2:], sp - 2)
+        elif statement.startswith("POKE 800,"):                 # GETNUM: JSR FRMNUM (address);
+            model.expression("800", sp - 4)                     # the byte: JMP GETBYT, JSR FRMNUM
+            model.expression(statement[9:], sp - 4)
+        elif statement.startswith("ON "):                       # JSR GETBYT, JSR FRMNUM
+            model.expression(statement[3:statement.index(" GOTO")], sp - 4)
         else:
             raise ValueError(statement)
     except OutOfStack:
@@ -232,6 +237,8 @@ NESTINGS = {
     "array subscripts": lambda d: "PRINT " + "Z(" * d + "0" + ")" * d,
     "in a LET": lambda d: "X=" + "(" * d + "1" + ")" * d,
     "in an IF": lambda d: "IF " + "(" * d + "1" + ")" * d + "=1 THEN 510",
+    "in a POKE": lambda d: "POKE 800," + "(" * d + "1" + ")" * d,
+    "in an ON": lambda d: "ON " + "(" * d + "1" + ")" * d + " GOTO 510",
 }
 
 
