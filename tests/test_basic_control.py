@@ -1,4 +1,4 @@
-"""Part A of our BASIC (program and control), through the trap harness.
+"""Our BASIC's program and control statements, line editor and cold start, through the trap harness.
 
 The expected transcripts are derived from aim65-basic.md (sections 2-8 and
 11-15); the harness writes CR as a newline and PSLS as a backspace.
@@ -55,6 +55,21 @@ def test_cold_start_bad_memory_size_repeats():
 def test_cold_start_width_out_of_range_asks_again():
     out = run("\n10\n300\n30\n")
     assert out.startswith("\nMEMORY SIZE? \nWIDTH? 10\nWIDTH? 300\nWIDTH? 30\n\n 3566 BYTES FREE")
+
+
+def test_cold_start_replies_as_the_genuine_rom_takes_them():
+    # MEMORY SIZE?: a number with anything after it is ?SN; memory must end above TXTTAB
+    # ($0212 = 530), else ?OM once WIDTH? is answered, and the dialogue starts again
+    assert run("530\n\n531\n\n") == ("\nMEMORY SIZE? 530\nWIDTH? \n\n?OM ERROR"
+                                       "\nMEMORY SIZE? 531\nWIDTH? \n\n 1 BYTES FREE\n\n"
+                                       "  AIM 65 BASIC V1.1\n\n")
+    assert run("40.\n").startswith("\nMEMORY SIZE? 40.\n\n?SN ERROR\nMEMORY SIZE? ")
+    # WIDTH?: the number the reply starts with (17X is 17; +20 and 1.6E1 are asked again)
+    out = run("\n+20\n1.6E1\n17X\n")
+    assert out.startswith("\nMEMORY SIZE? \nWIDTH? +20\nWIDTH? 1.6E1\nWIDTH? 17X\n\n 3566 BYTES FREE")
+    h = TrapHarness(basic_rom().image, 4, "\n20 X\n")
+    h.run(5_000_000)
+    assert h.mem[0x12] == 20 and h.mem[0x13] == 20
 
 
 def test_cold_start_page_zero_setup():
@@ -201,16 +216,6 @@ def test_run_from_line():
     assert session("10 STOP\n20 STOP\nRUN 20\n") == "10 STOP\n20 STOP\nRUN 20\n\n BREAK IN  20\n"
 
 
-def gosub_chain(depth: int) -> str:
-    lines = "".join(f"{n} GOSUB {n + 1}\n" for n in range(1, depth + 1))
-    return lines + f"{depth + 1} STOP\nRUN\n"
-
-
-def test_24_nested_gosubs_work_25th_is_out_of_memory():
-    assert session(gosub_chain(24)).endswith("RUN\n\n BREAK IN  25\n")
-    assert session(gosub_chain(25)).endswith("RUN\n\n?OM ERROR IN  25\n")
-
-
 def test_gosub_return_and_return_without_gosub():
     out = session("10 GOSUB 100:GOSUB 100:STOP:END\n100 RETURN\nRUN\nCONT\n")
     assert out.endswith("RUN\n\n BREAK IN  10\nCONT\n\n")
@@ -261,10 +266,14 @@ def test_line_length_limit_rings_the_bell():
     assert out == kept + "\x07" * (len(text) - 71) + "\n" + "LIST\n\n " + kept + "\n"
 
 
-def test_ctrl_o_suppresses_output():
+def test_ctrl_o_suppresses_output_until_the_next_prompt():
+    # as the genuine ROM does (../shared/conformance/fuzz_09, 11, 13, 31, 71): output is
+    # off from the CTRL-O on, through the line's run, until the prompt that follows it
+    # (a stored line has none); a second CTRL-O turns it back on and is echoed
     out = session("\x0f10 REM X\nLIST\n\x0fLIST\n")
-    # output is off from the CTRL-O on; the second CTRL-O (echoed) turns it back on
-    assert out == "\x0fLIST\n\n 10 REM X\n"
+    assert out == "\n\n"
+    out = session("PRINT 3\x0f\nPRINT \x0f4\x0f\n")
+    assert out == "PRINT 3\nPRINT \x0f\n 4 \n\n"
 
 
 def test_save_lists_to_the_output_device():
@@ -279,17 +288,6 @@ def test_load_merges_lines_until_ctrl_z():
 
 
 # ---- FOR/NEXT, IF, ON (needs the evaluator and the float core) ---------------
-
-def for_chain(depth: int) -> str:
-    names = "ABCDEFGHIJK"
-    lines = "".join(f"{10 * (n + 1)} FOR {names[n]}=1 TO 1\n" for n in range(depth))
-    return lines + f"{10 * (depth + 1)} STOP\nRUN\n"
-
-
-def test_9_nested_fors_work_10th_is_out_of_memory():
-    assert session(for_chain(9)).endswith("RUN\n\n BREAK IN  100\n")
-    assert session(for_chain(10)).endswith("RUN\n\n?OM ERROR IN  100\n")
-
 
 def test_20_nested_parentheses_inside_deep_loops():
     expr = "(" * 20 + "7" + ")" * 20
@@ -308,7 +306,10 @@ def test_for_next_semantics():
 def test_for_needs_a_simple_real_variable():
     assert session("FOR I%=1 TO 2\n").endswith("?SN ERROR\n")
     assert session("FOR I(0)=1 TO 2\n").endswith("?SN ERROR\n")
-    assert session("FOR A$=\"X\" TO 2\n").endswith("?SN ERROR\n")
+    # a string variable: the genuine ROM's LET stores the value, FOR wants a number after TO
+    assert session("FOR A$=\"X\" TO 2\n").endswith("?TM ERROR\n")
+    assert session("FOR A$=\"X\"\n").endswith("?SN ERROR\n")
+    assert session("FOR A$=1 TO 2\n").endswith("?TM ERROR\n")
 
 
 def test_next_in_a_loop_inside_a_gosub_and_return_drops_it():

@@ -1,4 +1,4 @@
-"""QA of our BASIC against its specification, through the whole machine.
+"""Our BASIC against its specification, through the whole machine.
 
 Every case types keys into BASIC from its cold start (`run_case`) and compares the whole
 transcript with text derived by hand from ../shared/reference/aim65-basic.md and
@@ -7,9 +7,8 @@ are only a sample; these cases use other values and programs for the same rules.
 
 Transcript format (as in the conformance folder): CR is a newline, a PSLS rubout is '\\b'.
 A case is a list of steps (typed line, what follows its echo) or (typed, echo, output).
-Genuine BASIC bugs are listed in basic/src/KNOWN_BUGS.md and marked xfail(strict).
 
-AIM65_QA_BASIC_SRC=<dir> runs the cases on a BASIC assembled from another source folder.
+AIM65_BASIC_SRC=<dir> runs the cases on a BASIC assembled from another source folder.
 Typing costs about 9 ms of CPU per key (the monitor's debounce), so the cases are grouped and
 kept short: the file needs about 25 s of CPU time.
 """
@@ -23,18 +22,14 @@ import pytest
 
 from basic.session import run_case
 
-if os.environ.get("AIM65_QA_BASIC_SRC"):
+if os.environ.get("AIM65_BASIC_SRC"):
     import basic.build as _build
     from aim65.firmware.assemble import assemble
 
-    _rom = assemble(Path(os.environ["AIM65_QA_BASIC_SRC"]), "basic.oph", _build.ORIGIN, _build.SIZE, "basic")
+    _rom = assemble(Path(os.environ["AIM65_BASIC_SRC"]), "basic.oph", _build.ORIGIN, _build.SIZE, "basic")
     _build.basic_rom = lambda: _rom
 
 MAX_CYCLES = 60_000_000
-
-
-def bug(title: str):
-    return pytest.mark.xfail(strict=True, reason=f"KNOWN_BUGS.md: {title}")
 
 
 def header(mem: str = "", width: str = "", free: int = 3566) -> str:
@@ -385,15 +380,18 @@ def test_for_next_steps_and_exit_values():
            ("FOR I=1 TO \"A\"", E("TM")), ("FOR I=1 TO 2 STEP 1:NEXT I,J", E("NF"))])
 
 
-def test_nine_for_levels_work():
+def test_nine_for_levels_work_and_a_tenth_leaves_no_room_for_print():
+    # the genuine ROM's limits (tests/test_basic_stack.py): a 10th FOR still fits, but
+    # then the PRINT's expression fails the free-stack test (../shared/conformance/fuzz_05)
     check([("10 FOR A=1 TO 1:FOR B=1 TO 1:FOR C=1 TO 1:FOR D=1 TO 1:FOR E=1 TO 1", ""),
            ("20 FOR F=1 TO 1:FOR G=1 TO 1:FOR H=1 TO 1:FOR I=1 TO 2", ""),
            ("30 PRINT I;:NEXT I,H,G,F,E,D,C,B,A:PRINT A", ""),
-           ("RUN", D(nums(1, 2, 2))), ("25 FOR J=1 TO 1", ""), ("RUN", E("OM", 25))])
+           ("RUN", D(nums(1, 2, 2))), ("25 FOR J=1 TO 1", ""), ("RUN", E("OM", 30))])
 
 
-def test_gosub_limit_counts_24():
-    check([("10 N=N+1:GOSUB 10", ""), ("RUN", E("OM", 10)), ("PRINT N", D(nums(25)))])
+def test_gosub_recursion_counts_24():
+    # level 24's N=N+1 is the first check to fail (tests/test_basic_stack.py)
+    check([("10 N=N+1:GOSUB 10", ""), ("RUN", E("OM", 10)), ("PRINT N", D(nums(24)))])
 
 
 def test_gosub_return_with_for_frames():
