@@ -33,6 +33,7 @@ BASIC_SOCKETS = ("Z26", "Z25")          # one 8 KiB BASIC image fills both
 MONITOR_SOCKETS = ("Z23", "Z22")        # one 8 KiB monitor image fills both
 EXPANSION = (0x1000, 0x9FFF)
 MAX_RAM_KIB = 40
+ENGINES = ("translate", "step")
 
 
 class ConfigError(ValueError):
@@ -64,6 +65,9 @@ class MachineConfig:
     printer: the printer connected and switched on.
     peripherals: factories called with the built machine, each returning a
       device attached to it (the robot on the user VIA); each needs a `name`.
+    engine: "translate" runs unchanging 6502 code as translated Python
+      (`aim65/core/engine.py`), cycle for cycle the same machine as "step",
+      which steps py65 one instruction at a time.
     """
 
     ram_kib: int = 4
@@ -73,6 +77,7 @@ class MachineConfig:
     tty: bool = False
     printer: bool = True
     peripherals: tuple = ()
+    engine: str = "translate"
 
     def with_rom(self, where: str | int, data: bytes, name: str = "", labels=None) -> "MachineConfig":
         """This config with an image in a socket ("Z24"), a pair of sockets ("Z26+Z25" for
@@ -83,6 +88,8 @@ class MachineConfig:
 
     def validate(self) -> None:
         """Raise ConfigError (one line) if the RAM size, a ROM's size or place, or an overlap is wrong."""
+        if self.engine not in ENGINES:
+            raise ConfigError(f"unknown engine {self.engine!r}: use {' or '.join(ENGINES)}")
         if not 1 <= self.ram_kib <= MAX_RAM_KIB:
             raise ConfigError(f"RAM must be 1..{MAX_RAM_KIB} KiB, not {self.ram_kib}")
         ram_top = self.ram_kib * 1024

@@ -30,6 +30,7 @@ from aim65 import board
 from aim65.config import MachineConfig
 from aim65.core.bus import Bus
 from aim65.core.cpu import CPU
+from aim65.core.engine import TranslatingEngine, cache_file_for
 from aim65.core.irq import IrqLine
 from aim65.core.scheduler import NEVER, Scheduler
 from aim65.display_stream import DisplayStream
@@ -61,10 +62,16 @@ class Machine:
         self.labels: dict[str, int] = {}
         self.peripherals: dict[str, object] = {}
         self._hooks: dict[int, list] = {}
+        self.translator = None
         self._step_switch = config.step
         self.stop_on_open_bus = False
         self._nmi_after: int | None = None
         board.build(self, config)
+        # the translating engine (None: step py65 only); it hears of every fetcher change
+        self.translator = (TranslatingEngine(self, cache_file_for(self.roms))
+                           if config.engine == "translate" else None)
+        if self.translator is not None:
+            self._watch_rom_patches()
         self.stream = DisplayStream(self)
         self.typist = ScriptTypist(self, [])
         self._rebuild_fetchers()
@@ -155,14 +162,31 @@ class Machine:
 
     def _rebuild_fetchers(self) -> None:
         bus = self.bus
+        code_pages = [False] * 256       # pages where translated code may run (hooks aside)
         for page in range(256):
             base = self._base_fetcher(page)
+            code_pages[page] = base is None
             if self._step_switch and page < STEP_LIMIT >> 8:
                 base = self._stepping(base)
+                code_pages[page] = False
             hooks = {a: h for a, h in self._hooks.items() if a >> 8 == page}
             if hooks:
                 base = self._hooked(hooks, base)
             bus.fetchers[page] = base
+        if self.translator is not None:
+            self.translator.code_changed(code_pages, set(self._hooks))
+
+    def _watch_rom_patches(self) -> None:
+        """A loader's bus.poke into ROM storage must reach the translator (its code has
+        ROM operands as constants)."""
+        bus, translator, plain_poke = self.bus, self.translator, self.bus.poke
+        rom_pages = translator.rom_pages
+
+        def poke(addr: int, value: int) -> None:
+            plain_poke(addr, value)
+            if rom_pages[(addr & 0xFFFF) >> 8]:
+                translator.rom_written(addr & 0xFFFF)
+        bus.poke = poke
 
     def _base_fetcher(self, page: int):
         """None for RAM/ROM pages, else a fetcher for registers and open bus."""
@@ -251,6 +275,11 @@ class Machine:
         fetchers, ram = self.bus.fetchers, self.bus.ram
         instruct, cycletime, extracycles = cpu.instruct, cpu.cycletime, cpu.extracycles
         step_one = self._step_one
+        translator = self.translator
+        if translator is not None:
+            translator.check_tables()
+            if cpu._plain:           # a debugger hooks pages 0/1: py65's generic paths only
+                translator = None
         while True:
             if sched.stop_reason:
                 break
@@ -261,6 +290,10 @@ class Machine:
                 step_one()
                 if cpu.pc in breakpoints and not sched.stop_reason:
                     sched.request_stop("breakpoint")
+                continue
+            if translator is not None:
+                translator.run_batch()
+                sched.run_due()
                 continue
             # the inlined step loop (py65 MPU.step with locals)
             cycles = cpu.processorCycles
@@ -284,6 +317,8 @@ class Machine:
             sched.run_due()
         self.stop_reason = sched.stop_reason
         sched.limit = NEVER
+        if self.translator is not None:
+            self.translator.save()
         return self.stop_reason
 
     def step(self) -> str | None:

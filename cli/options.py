@@ -10,7 +10,7 @@ import argparse
 import os
 from pathlib import Path
 
-from aim65.config import MAX_RAM_KIB, ConfigError, MachineConfig, socket_address
+from aim65.config import ENGINES, MAX_RAM_KIB, ConfigError, MachineConfig, socket_address
 from peripherals.kinematics import leg_lengths
 from peripherals.leg import MAX_LENGTH_IN, MIN_LENGTH_IN
 from peripherals.robot import CLOCK_HZ, DEFAULT_LENGTH_IN, DEFAULT_PPS, LEGS, RobotOptions, cycles_per_turn
@@ -133,6 +133,9 @@ def add_machine_arguments(parser: argparse.ArgumentParser, robot: bool = True) -
     parser.add_argument("--tape", metavar="DIR", default=".", help="folder of NAME.tap tape files")
     parser.add_argument("--step", action="store_true", help="the RUN/STEP switch on STEP at power-up")
     parser.add_argument("--tty", action="store_true", help="the KB/TTY switch on TTY")
+    parser.add_argument("--engine", choices=ENGINES, default="translate",
+                        help="translate: run unchanging code as translated Python (default); "
+                             "step: py65 one instruction at a time (the same machine, slower)")
     if robot:
         add_robot_arguments(parser)
 
@@ -178,7 +181,8 @@ def check_output_path(path: str | None, option: str) -> None:
 
 def machine_config(args, with_robot: bool = True) -> MachineConfig:
     """The MachineConfig the options describe (every ROM file read and checked)."""
-    config = MachineConfig(ram_kib=args.ram, step=getattr(args, "step", False), tty=getattr(args, "tty", False))
+    config = MachineConfig(ram_kib=args.ram, step=getattr(args, "step", False), tty=getattr(args, "tty", False),
+                           engine=getattr(args, "engine", "translate"))
     if getattr(args, "monitor_rom", None) == "new":
         config = MachineConfig(**{**config.__dict__, "monitor": "new"})
     elif getattr(args, "monitor_rom", None):
