@@ -208,6 +208,7 @@ class Generator:
         self.penalties = False     # whether `e` (page-crossing cycles so far) is in use
         self.exits: list[int] = []  # the static cycle count at each exit, for the maximum
         self.max_penalty = 0
+        self.pending_penalty = None
         self.opcode_addrs = [ins.addr for ins in trace.instrs]
 
 
@@ -260,28 +261,28 @@ class Generator:
                 if penalty:
                     self.add_penalty(f"{r} > {0xFF - (base & 0xFF):#04x}")
                 return "ea", (base >> 8, ((base + 0xFF) >> 8) & 0xFF)
-            self.emit(f"t = {self.word(ins)}; ea = (t + {r}) & 0xFFFF")
+            self.emit(f"b = {self.word(ins)}; ea = (b + {r}) & 0xFFFF")
             if penalty:
-                self.add_penalty("(t ^ ea) & 0xFF00")
+                self.add_penalty("(b ^ ea) & 0xFF00")
             return "ea", None
         if m == "inx":
-            self.emit(f"t = ({b} + x) & 0xFF; ea = ram[t] | ram[(t + 1) & 0xFF] << 8")
+            self.emit(f"b = ({b} + x) & 0xFF; ea = ram[b] | ram[(b + 1) & 0xFF] << 8")
             return "ea", None
         if m == "iny":
             if ins.operand is not None:
                 zp = ins.operand
-                self.emit(f"t = ram[{zp:#04x}] | ram[{(zp + 1) & 0xFF:#04x}] << 8; ea = (t + y) & 0xFFFF")
+                self.emit(f"b = ram[{zp:#04x}] | ram[{(zp + 1) & 0xFF:#04x}] << 8; ea = (b + y) & 0xFFFF")
             else:
-                self.emit(f"t = {b}; t = ram[t] | ram[(t + 1) & 0xFF] << 8; ea = (t + y) & 0xFFFF")
+                self.emit(f"b = {b}; b = ram[b] | ram[(b + 1) & 0xFF] << 8; ea = (b + y) & 0xFFFF")
             if PENALTY[ins.op]:
-                self.add_penalty("(t ^ ea) & 0xFF00")
+                self.add_penalty("(b ^ ea) & 0xFF00")
             return "ea", None
         raise AssertionError(m)
 
     def add_penalty(self, condition: str) -> None:
-        self.penalties = True
-        self.max_penalty += 1
-        self.emit(f"if {condition}: e += 1")
+        """A page-crossing cycle, counted once the instruction is done (during its
+        access the CPU's count is still the one at its start)."""
+        self.pending_penalty = condition
 
     def plain(self, table, pages) -> bool:
         """Whether every page the access can reach is plain storage in this table."""
@@ -487,6 +488,11 @@ class Generator:
             self.exit("t", cycles, 1)
         else:
             raise AssertionError(n)
+        if self.pending_penalty:
+            self.emit(f"if {self.pending_penalty}: e += 1")
+            self.penalties = True
+            self.max_penalty += 1
+            self.pending_penalty = None
         self.cycles += cycles
         if io:
             self.emit("if io:")
