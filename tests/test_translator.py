@@ -68,7 +68,7 @@ class Rig:
         sched = Scheduler()
         sched.cpu = self.cpu
         machine = SimpleNamespace(cpu=self.cpu, bus=self.bus, scheduler=sched)
-        self.engine = TranslatingEngine(machine)
+        self.engine = TranslatingEngine(machine, share=False)      # the tests rewrite ROM storage
         self.engine.code_changed([page != DEVICE_PAGE for page in range(256)], set())
         self.ref_dev = Device(lambda: self.ref)
         self.ref = MPU(memory=ReferenceMemory(image + [image[0]], self.ref_dev), pc=0)
@@ -86,6 +86,7 @@ class Rig:
             result = entry[1]()
             if result == INVALID:                 # RAM code changed: as the engine does
                 self.engine._drop(cpu.pc)
+                self.engine.translate(cpu.pc, fresh=True)
                 self.invalidated += 1
                 return self.run_ours()
             if result != STEP:

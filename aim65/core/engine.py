@@ -27,11 +27,13 @@ import types
 from aim65.core import translator
 from aim65.core.translator import INVALID, CodeMap
 
-NEVER_FITS = float("inf")
+NEVER_FITS = float("nan")             # cycles + NaN <= deadline is false, even for a deadline of inf
 UNTRANSLATED = (NEVER_FITS, None)      # the trace table's entry for "step here"
 MAX_INVALIDATIONS = 8                  # RAM code rewritten more often than this is stepped
 
-_compiled: dict[bytes, types.CodeType] = {}   # sha1 of source -> code, shared by every machine
+# (what the translation depended on, start) -> (maximum cycles, instruction addresses, code),
+# shared by every machine of the process and kept on disk
+_translated: dict[bytes, tuple] = {}
 _loaded_files: set[str] = set()
 
 
@@ -52,14 +54,16 @@ def _load_disk_cache(path: str) -> None:
         if len(blob) < size:
             break                      # a record cut short by a crash: ignore the rest
         try:
-            _compiled.setdefault(key, marshal.loads(blob))
+            _translated[key] = marshal.loads(blob)
         except (ValueError, EOFError, TypeError):
             break
         pos += 24 + size
 
 
 class TranslatingEngine:
-    def __init__(self, machine, cache_file: str | None = None) -> None:
+    def __init__(self, machine, cache_file: str | None = None, share: bool = True) -> None:
+        """share: use the process's translations of the same ROM images (False for code
+        that writes into ROM storage behind the engine's back, as tests do)."""
         self.machine = machine
         self.cpu = machine.cpu
         self.bus = machine.bus
@@ -70,7 +74,9 @@ class TranslatingEngine:
         self.cache_file = cache_file
         self._unsaved: list[tuple[bytes, bytes]] = []
         self._tables = None
+        self._known = _translated if share else {}
         self.cmap: CodeMap | None = None
+        self.rom_key = rom_key(getattr(machine, "roms", ())).encode()
         self.rom_pages = [self.bus.page_is_plain(pg) and any(r.kind == "rom" for r in self.bus._page_regions[pg])
                           for pg in range(256)]
         if cache_file:
@@ -100,9 +106,15 @@ class TranslatingEngine:
                 del self.traces[addr]
 
     def _new_map(self, code_pages, hooks) -> None:
+        drop = _drop_write()
         self.cmap = CodeMap(self.rom_pages, list(code_pages), frozenset(hooks),
-                            self.bus.readers, self.bus.writers, _drop_write())
+                            self.bus.readers, self.bus.writers, drop)
         self._tables = (list(self.bus.readers), list(self.bus.writers))
+        # what a translation depends on besides its own bytes and the hooks: the ROM
+        # images, where code may run, and which pages are plain storage
+        kinds = bytes((r is None) | (w is None) << 1 | (w is drop) << 2
+                      for r, w in zip(self.bus.readers, self.bus.writers))
+        self.signature = hashlib.sha1(self.rom_key + bytes(code_pages) + kinds).digest()
 
     def check_tables(self) -> None:
         """Called at the start of a run: a page's reader or writer changed (a debugger's
@@ -110,17 +122,23 @@ class TranslatingEngine:
         readers, writers = self.bus.readers, self.bus.writers
         if self._tables is not None and (self._tables[0] != readers or self._tables[1] != writers):
             self.invalidate_all()
-            self._tables = (list(readers), list(writers))
+            self._new_map(self.cmap.code_pages, self.cmap.hooks)
 
     def invalidate_all(self) -> None:
         self.traces.clear()
         self.covering.clear()
+        if self._known is not _translated:
+            self._known.clear()
 
     def rom_written(self, addr: int) -> None:
-        """A loader patched ROM (bus.poke): the traces holding that byte go."""
+        """A loader patched ROM (bus.poke): the traces holding that byte go, and the
+        ROM is no longer the image the shared translations were made from."""
         for a in range(max(0, addr - 2), addr + 1):
             for start in list(self.covering.get(a, ())):
                 self._drop(start)
+        self.rom_key = hashlib.sha1(self.rom_key + addr.to_bytes(2, "little") +
+                                    bytes([self.bus.ram[addr]])).digest()
+        self._new_map(self.cmap.code_pages, self.cmap.hooks)
 
     def forget(self, predicate) -> None:
         for start, entry in list(self.traces.items()):
@@ -137,24 +155,31 @@ class TranslatingEngine:
 
     # -- translating ----------------------------------------------------------
 
-    def translate(self, pc: int):
-        result = translator.translate(self.bus.ram, pc, self.cmap)
-        if result is None or self.invalidations.get(pc, 0) > MAX_INVALIDATIONS:
+    def translate(self, pc: int, fresh: bool = False):
+        """The trace table's entry for pc: (maximum cycles, function, addresses)."""
+        cmap = self.cmap
+        if not cmap.runnable(pc) or self.invalidations.get(pc, 0) > MAX_INVALIDATIONS:
             self.traces[pc] = UNTRANSLATED
             return UNTRANSLATED
-        source, name, maximum, trace = result
-        key = hashlib.sha1(source.encode()).digest()
-        code = _compiled.get(key)
-        if code is None:
+        key = hashlib.sha1(self.signature + pc.to_bytes(2, "little")).digest()
+        known = None if fresh else self._known.get(key)
+        if known is not None and any(a in cmap.hooks for a in known[1]):
+            known = None                 # made before a hook was set inside it
+        if known is None:
+            result = translator.translate(self.bus.ram, pc, cmap)
+            if result is None:
+                self.traces[pc] = UNTRANSLATED
+                return UNTRANSLATED
+            source, name, maximum, trace = result
             namespace: dict = {}
             exec(compile(source, f"<6502 trace ${pc:04X}>", "exec"), namespace)
-            code = namespace[name].__code__
-            _compiled[key] = code
-            self._unsaved.append((key, marshal.dumps(code)))
+            known = (maximum, tuple(ins.addr for ins in trace.instrs), namespace[name].__code__)
+            self._known[key] = known
+            self._unsaved.append((key, marshal.dumps(known)))
             self.stats["compiled"] += 1
-        fn = types.FunctionType(code, {}, name,
-                                (self.cpu, self.bus.ram, self.bus.readers, self.bus.writers, self.cmap.drop_write))
-        addrs = tuple(ins.addr for ins in trace.instrs)
+        maximum, addrs, code = known
+        fn = types.FunctionType(code, {}, code.co_name,
+                                (self.cpu, self.bus.ram, self.bus.readers, self.bus.writers, cmap.drop_write))
         entry = (maximum, fn, addrs)
         self.traces[pc] = entry
         for a in addrs:
@@ -205,6 +230,7 @@ class TranslatingEngine:
                 if result == INVALID:
                     self._drop(pc)
                     self.invalidations[pc] = self.invalidations.get(pc, 0) + 1
+                    self.translate(pc, fresh=True)
                     continue
                 # STEP: py65 runs this one (decimal ADC/SBC)
             # one instruction, exactly as the machine's stepping loop
@@ -230,16 +256,22 @@ def _drop_write():
     return bus._drop_write
 
 
-def cache_file_for(roms) -> str | None:
-    """The disk cache of translated code for a set of ROM images (None if there is no cache folder)."""
-    from aim65.firmware.assemble import cache_dir
+def rom_key(roms) -> str:
+    """A name for a set of ROM images, the translator's version and the Python version
+    (marshalled code is for one Python version)."""
     h = hashlib.sha256()
     for rom in sorted(roms, key=lambda r: r.address):
         h.update(rom.address.to_bytes(2, "little"))
         h.update(bytes(rom.data))
+    h.update(importlib.util.MAGIC_NUMBER)
+    return f"v{translator.VERSION}-{h.hexdigest()[:24]}"
+
+
+def cache_file_for(roms) -> str | None:
+    """The disk cache of translated code for a set of ROM images (None if there is no cache folder)."""
+    from aim65.firmware.assemble import cache_dir
     try:
         folder = cache_dir()
     except OSError:
         return None
-    h.update(importlib.util.MAGIC_NUMBER)     # marshalled code is for one Python version
-    return str(folder / f"traces-v{translator.VERSION}-{h.hexdigest()[:24]}.bin")
+    return str(folder / f"traces-{rom_key(roms)}.bin")

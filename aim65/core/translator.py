@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 
 from py65.devices.mpu6502 import MPU
 
-VERSION = 1
+VERSION = 2                      # part of the disk cache's name: change it with the generated code
 MAX_INSTRUCTIONS = 48
 DONE, STEP, INVALID = 0, 1, 2
 
