@@ -154,7 +154,8 @@ def test_every_opcode_one_instruction_at_a_time(where, monkeypatch):
             p = rng.randrange(256) | 0x30
             if MPU.disassemble[op][0] in ("ADC", "SBC"):
                 p = p | 0x08 if case % 4 == 0 else p & ~0x08      # decimal mode: py65's own routine
-            rig.set_state(pc, rng.randrange(256), rng.randrange(256), rng.randrange(256), rng.randrange(256), p)
+            a, x, y, sp = (rng.randrange(256) for _ in range(4))
+            rig.set_state(pc, a, x, y, sp, p)
             rig.run_ours()
             rig.ref.step()
             rig.compare(f"{op:02X} {MPU.disassemble[op]} at ${pc:04X} case {case}")

@@ -68,7 +68,7 @@ class TranslatingEngine:
         self.cpu = machine.cpu
         self.bus = machine.bus
         self.scheduler = machine.scheduler
-        self.traces: dict = {}
+        self.traces: dict = _TraceTable(self)
         self.covering: dict[int, set] = {}      # instruction address -> starts of traces holding it
         self.invalidations: dict[int, int] = {}
         self.cache_file = cache_file
@@ -77,7 +77,8 @@ class TranslatingEngine:
         self._known = _translated if share else {}
         self.cmap: CodeMap | None = None
         self.rom_key = rom_key(getattr(machine, "roms", ())).encode()
-        self.rom_pages = [self.bus.page_is_plain(pg) and any(r.kind == "rom" for r in self.bus._page_regions[pg])
+        regions = self.bus._page_regions
+        self.rom_pages = [self.bus.page_is_plain(pg) and any(r.kind == "rom" for r in regions[pg])
                           for pg in range(256)]
         if cache_file:
             _load_disk_cache(cache_file)
@@ -217,12 +218,13 @@ class TranslatingEngine:
         fetchers, ram = self.bus.fetchers, self.bus.ram
         instruct, cycletime, extracycles = cpu.instruct, cpu.cycletime, cpu.extracycles
         cycles = cpu.processorCycles
-        while cycles < sched.deadline:
+        while True:
+            deadline = sched.deadline
+            if cycles >= deadline:
+                break
             pc = cpu.pc
-            entry = traces.get(pc)
-            if entry is None:
-                entry = self.translate(pc)
-            if cycles + entry[0] <= sched.deadline:
+            entry = traces[pc]                 # translated on first use (_TraceTable)
+            if cycles + entry[0] <= deadline:
                 result = entry[1]()
                 if not result:
                     cycles = cpu.processorCycles
@@ -249,6 +251,17 @@ class TranslatingEngine:
             cpu.pc &= 0xFFFF
             cycles += cycletime[op] + cpu.excycles
             cpu.processorCycles = cycles
+
+
+class _TraceTable(dict):
+    """start -> (maximum cycles, function, addresses); a missing start is translated."""
+
+    def __init__(self, engine) -> None:
+        super().__init__()
+        self.engine = engine
+
+    def __missing__(self, pc: int):
+        return self.engine.translate(pc)
 
 
 def _drop_write():

@@ -36,7 +36,7 @@ VERSION = 2                      # part of the disk cache's name: change it with
 MAX_INSTRUCTIONS = 48
 DONE, STEP, INVALID = 0, 1, 2
 
-C, Z, I, D, V, N = 0x01, 0x02, 0x04, 0x08, 0x40, 0x80
+C, Z, IRQ_MASK, D, V, N = 0x01, 0x02, 0x04, 0x08, 0x40, 0x80
 ALL_FLAGS = 0xFF
 REGISTERS = ("a", "x", "y", "p", "sp")
 STORE = "@store@"                 # where an exit writes the trace's registers back
@@ -60,7 +60,7 @@ SHIFTS = ("ASL", "LSR", "ROL", "ROR")
 STEPS = {"INX": ("x", "+"), "INY": ("y", "+"), "DEX": ("x", "-"), "DEY": ("y", "-")}
 TRANSFERS = {"TAX": ("x", "a"), "TAY": ("y", "a"), "TXA": ("a", "x"), "TYA": ("a", "y"),
              "TSX": ("x", "sp")}
-FLAG_OPS = {"CLC": (C, 0), "SEC": (C, 1), "CLI": (I, 0), "SEI": (I, 1), "CLD": (D, 0),
+FLAG_OPS = {"CLC": (C, 0), "SEC": (C, 1), "CLI": (IRQ_MASK, 0), "SEI": (IRQ_MASK, 1), "CLD": (D, 0),
             "SED": (D, 1), "CLV": (V, 0)}
 BRANCHES = {"BPL": (N, False), "BMI": (N, True), "BVC": (V, False), "BVS": (V, True),
             "BCC": (C, False), "BCS": (C, True), "BNE": (Z, False), "BEQ": (Z, True)}
@@ -221,7 +221,8 @@ class Generator:
 
     def sync(self, ins: Instr, depth: int) -> None:
         """The CPU's state as stepping would have it during the instruction's access."""
-        self.emit(f"{STORE}cpu.pc = {(ins.addr + 1) & 0xFFFF:#06x}; cpu.processorCycles = {self.now()}", depth)
+        pc = (ins.addr + 1) & 0xFFFF
+        self.emit(f"{STORE}cpu.pc = {pc:#06x}; cpu.processorCycles = {self.now()}", depth)
 
     def exit(self, pc: str, extra: int, depth: int, code: int = DONE) -> None:
         """Leave the trace with PC = pc after `extra` more static cycles."""
@@ -257,7 +258,8 @@ class Generator:
             penalty = PENALTY[ins.op]
             if ins.operand is not None:
                 base = ins.operand
-                self.emit(f"ea = ({base:#06x} + {r}) & 0xFFFF" if base > 0xFF00 else f"ea = {base:#06x} + {r}")
+                wraps = base > 0xFF00           # past $FFFF only from the last page
+                self.emit(f"ea = ({base:#06x} + {r}) & 0xFFFF" if wraps else f"ea = {base:#06x} + {r}")
                 if penalty:
                     self.add_penalty(f"{r} > {0xFF - (base & 0xFF):#04x}")
                 return "ea", (base >> 8, ((base + 0xFF) >> 8) & 0xFF)
@@ -370,7 +372,8 @@ class Generator:
         mark_liveness(t, self.may_exit)
         name = f"trace_{t.start:04x}"
         head = [f"def {name}(cpu=None, ram=None, readers=None, writers=None, drop=None):",
-                f"    # {'RAM' if t.in_ram else 'ROM'} code from ${t.start:04X}, {len(t.instrs)} instructions"]
+                f"    # {'RAM' if t.in_ram else 'ROM'} code from ${t.start:04X}, "
+                f"{len(t.instrs)} instructions"]
         if t.in_ram:
             checks = " or ".join(f"ram[{i.addr:#06x}] != {i.op:#04x}" for i in t.instrs)
             head.append(f"    if {checks}: return {INVALID}")
@@ -382,8 +385,11 @@ class Generator:
         # load the registers the code uses, write back those it assigns
         code = "\n".join(line for line in self.lines if not line.lstrip().startswith("#"))
         assigned = [r for r in REGISTERS if re.search(_ASSIGNED.pattern.replace("(a|x|y|p|sp)", r), code)]
-        used = [r for r in REGISTERS if r in assigned or re.search(_USED.pattern.replace("(a|x|y|p|sp)", r), code)]
-        loads = [f"{r} = cpu.{r}" for r in used] + ["c = cpu.processorCycles"] + (["e = 0"] if self.penalties else [])
+        used = [r for r in REGISTERS
+                if r in assigned or re.search(_USED.pattern.replace("(a|x|y|p|sp)", r), code)]
+        loads = [f"{r} = cpu.{r}" for r in used] + ["c = cpu.processorCycles"]
+        if self.penalties:
+            loads.append("e = 0")
         head.append("    " + "; ".join(loads))
         store = "".join(f"cpu.{r} = {r}; " for r in assigned)
         body = head + [line.replace(STORE, store) for line in self.lines]
@@ -435,7 +441,8 @@ class Generator:
                 self.emit("t = a + v + (p & 1); o = ~(a ^ v) & (a ^ t) & 0x80")
             else:
                 self.emit("t = a + (v ^ 0xFF) + (p & 1); o = (a ^ v) & (a ^ t) & 0x80")
-            self.emit("a = t & 0xFF; p = (p & 0x3C) | (0x40 if o else 0) | (t > 0xFF) | (a & 0x80 if a else 2)")
+            self.emit("a = t & 0xFF; "
+                      "p = (p & 0x3C) | (0x40 if o else 0) | (t > 0xFF) | (a & 0x80 if a else 2)")
         elif n in SHIFTS or n in ("INC", "DEC"):
             io = self.read_modify_write(ins)
         elif n in STEPS:
@@ -537,7 +544,8 @@ class Generator:
             self.exit(f"{target:#06x}", 2 + extra, 2)
             return
         # RAM: the offset may have changed; the penalty follows the target
-        self.emit(f"t = ram[{ins.addr + 1:#06x}]; t = ({after} + t - 256 if t & 0x80 else {after} + t) & 0xFFFF", 2)
+        self.emit(f"t = ram[{ins.addr + 1:#06x}]; "
+                  f"t = ({after} + t - 256 if t & 0x80 else {after} + t) & 0xFFFF", 2)
         self.emit(f"if (t ^ {after}) & 0xFF00: e += 1", 2)
         self.penalties = True
         self.max_penalty += 1
