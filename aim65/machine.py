@@ -71,7 +71,8 @@ class Machine:
         self.translator = (TranslatingEngine(self, cache_file_for(self.roms))
                            if config.engine == "translate" else None)
         if self.translator is not None:
-            self._watch_rom_patches()
+            # its code has ROM operands as constants: a loader's patch of ROM must reach it
+            self.bus.rom_patch_listeners.append(self.translator.rom_written)
         self.stream = DisplayStream(self)
         self.typist = ScriptTypist(self, [])
         self._rebuild_fetchers()
@@ -190,18 +191,6 @@ class Machine:
             bus.fetchers[page] = base
         if self.translator is not None:
             self.translator.code_changed(code_pages, set(self._hooks))
-
-    def _watch_rom_patches(self) -> None:
-        """A loader's bus.poke into ROM storage must reach the translator (its code has
-        ROM operands as constants)."""
-        bus, translator, plain_poke = self.bus, self.translator, self.bus.poke
-        rom_pages = translator.rom_pages
-
-        def poke(addr: int, value: int) -> None:
-            plain_poke(addr, value)
-            if rom_pages[(addr & 0xFFFF) >> 8]:
-                translator.rom_written(addr & 0xFFFF)
-        bus.poke = poke
 
     def _base_fetcher(self, page: int):
         """None for RAM/ROM pages, else a fetcher for registers and open bus."""

@@ -254,8 +254,8 @@ def report(p: Profile, top: int = 25, callers: int = 0) -> str:
             rows.append(f"  {r.name} called from: " + ", ".join(f"{c} {k:,}" for k, c in who[:8]))
     rows.append("by file: " + ", ".join(f"{f} {100 * c / t:.1f}%"
                                         for f, c in sorted(p.by_file.items(), key=lambda kv: -kv[1])))
-    rows.append("by subsystem: " + ", ".join(f"{k} {100 * c / t:.1f}%"
-                                             for k, c in sorted(p.by_subsystem().items(), key=lambda kv: -kv[1])))
+    subsystems = sorted(p.by_subsystem().items(), key=lambda kv: -kv[1])
+    rows.append("by subsystem: " + ", ".join(f"{k} {100 * c / t:.1f}%" for k, c in subsystems))
     return "\n".join(rows)
 
 

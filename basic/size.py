@@ -96,7 +96,8 @@ def main() -> int:
     for start, end, files in stretches():
         used = sum(sizes.get(f, 0) for f in files)
         flag = "OVER" if used > end - start else "free"
-        print(f"${start:04X}-${end - 1:04X}: {used:5d} of {end - start:5d} bytes, {end - start - used:4d} {flag}")
+        room = end - start
+        print(f"${start:04X}-${end - 1:04X}: {used:5d} of {room:5d} bytes, {room - used:4d} {flag}")
         for f in files:
             print(f"    {f:<14}{sizes.get(f, 0):5d}")
     for name, stems in SUBSYSTEMS.items():

@@ -1,4 +1,5 @@
-"""The float package's functions (LOG, EXP, ^, SQR, SIN, COS, TAN, RND), 6502 code against the bit-exact model.
+"""The float package's functions (LOG, EXP, ^, SQR, SIN, COS, TAN, RND): 6502 code against the
+bit-exact model.
 
 Each routine of basic/src/{polynomial,logexp,power,trig,rnd}.oph is called on a bare
 py65 CPU (the BASIC ROM at $B000, a JSR stub in RAM), with FAC (and ARG for ^) poked

@@ -45,7 +45,8 @@ def imports_of(path: Path, name: str, known: dict) -> set[str]:
         elif isinstance(node, ast.ImportFrom):
             base = node.module or ""
             if node.level:
-                base = ".".join(package.split(".")[:len(package.split(".")) - node.level + 1] + [base]).strip(".")
+                parts = package.split(".")
+                base = ".".join(parts[:len(parts) - node.level + 1] + [base]).strip(".")
             for alias in node.names:
                 wanted.add(f"{base}.{alias.name}" if f"{base}.{alias.name}" in known else base)
     result = set()

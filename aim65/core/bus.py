@@ -68,6 +68,7 @@ class Bus:
         self._page_regions: list[list[Region]] = [[] for _ in range(256)]
         self.readers[256] = self._wrap_read
         self.writers[256] = self._wrap_write
+        self.rom_patch_listeners: list = []     # callback(addr) after a poke into ROM storage
 
     # -- building the map -------------------------------------------------
 
@@ -190,6 +191,9 @@ class Bus:
         region = self.region_at(addr)
         if region is not None and region.kind in ("ram", "rom"):
             self.ram[addr] = value & 0xFF
+            if region.kind == "rom":
+                for listener in self.rom_patch_listeners:
+                    listener(addr)
 
     def load(self, addr: int, data: bytes) -> None:
         for i, b in enumerate(data):
