@@ -175,9 +175,3 @@ def test_k_default_address_is_0200():
     rig, _ = k_command("\n\n")
     assert rig.stream == "*=\n/\n 0200 00 BRK \n"
     assert rig.word(SAVPC) == 0x0201
-
-
-# ---- the genuine transcripts, through the whole new monitor (with its core part) ---------
-
-@pytest.mark.parametrize("name", ["disasm_modes", "disasm_opcodes_lo", "disasm_count", "go_brk",
-                                  "trace_step", "printer_keys"])

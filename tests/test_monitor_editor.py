@@ -461,6 +461,3 @@ def test_mread_reads_the_text_in_order():
         rig.call("MREAD")
         got.append(rig.mpu.a)
     assert bytes(got) == b"LDA #1\rRTS\r\x00"
-
-
-# ---- the genuine transcripts, through the rig ---------------------------------------------

@@ -209,6 +209,3 @@ def test_writes_only_its_scratch_and_the_instruction():
     assert stray == set()
     assert rig.mem[0x0300:0x0307] == [0xB1, 0x12, 0x6C, 0x34, 0x12, 0xD0, 0xF9]
     assert rig.mem[0x0310:0x0312] == [0x85, 0x12]
-
-
-# ---- the genuine transcripts, through the whole new monitor (with its core part) ---------

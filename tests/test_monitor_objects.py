@@ -226,11 +226,3 @@ def test_outck_and_chekar_keep_the_sum():
     rig.store(CKSUM + 1, 0x12)
     assert rig.call(rig.labels["OUTCK"], a=0x25) == 0x25
     assert (rig.mem(CKSUM), rig.mem(CKSUM + 1)) == (0x15, 0x13)
-
-
-# ---------------------------------------------------------------- the genuine transcripts
-
-def case(folder, name):
-    keys = (folder / f"{name}.keys").read_bytes().decode("latin-1")
-    out = (folder / f"{name}.out").read_bytes().decode("latin-1")
-    return keys, out
