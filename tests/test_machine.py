@@ -145,6 +145,15 @@ def test_memory_map_and_device_mirrors():
     assert m.peek(0xE000) == 0xA2
 
 
+def test_riot_ram_keeps_its_bytes_through_a_reset_and_beside_the_registers():
+    m = machine_with(KEY_ECHO)
+    for i in range(128):
+        m.bus[0xA400 + i] = i ^ 0x5A
+    m.bus[0xA480] = 0x12                    # the RIOT's registers do not touch its RAM
+    m.reset()
+    assert [m.bus[0xA400 + i] for i in range(128)] == [i ^ 0x5A for i in range(128)]
+
+
 def test_ram_and_riot_ram_hold_zero_at_power_up():
     m = machine_with(KEY_ECHO)
     assert all(m.peek(a) == 0 for a in range(0x0000, 0x1000, 0x55))

@@ -10,17 +10,6 @@ def rig():
     return chip_rig(RIOT6532)
 
 
-def test_ram_128_bytes(rig):
-    _, _, riot = rig
-    for i in range(128):
-        riot.write(0xA400 + i, i ^ 0x5A)
-    assert [riot.read(0xA400 + i) for i in range(128)] == [i ^ 0x5A for i in range(128)]
-    riot.write(0xA480, 0x12)                        # I/O does not touch RAM
-    assert riot.read(0xA400) == 0x5A
-    riot.reset()
-    assert riot.read(0xA411) == 0x11 ^ 0x5A          # reset keeps RAM
-
-
 def test_ports_ddr_and_reads(rig):
     _, _, riot = rig
     assert riot.read(0xA480) == 0xFF and riot.read(0xA482) == 0xFF

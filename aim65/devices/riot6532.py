@@ -30,9 +30,10 @@ model reads `output_levels("A")` from its port-B input source, so it sees every 
 """
 from __future__ import annotations
 
+from aim65.core.scheduler import NEVER
 from aim65.devices.ports import PortPins, merge_drivers
 
-NEVER = float("inf")
+
 
 DRA, DDRA, DRB, DDRB = 0, 1, 2, 3
 DIVIDERS = (1, 8, 64, 1024)

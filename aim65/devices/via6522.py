@@ -46,9 +46,8 @@ debugger), `release_input(port, mask)`, `control_level(line)`, `timer_value(n, c
 """
 from __future__ import annotations
 
+from aim65.core.scheduler import NEVER
 from aim65.devices.ports import PortPins, merge_drivers
-
-NEVER = float("inf")
 
 # Register offsets
 ORB, ORA, DDRB, DDRA = 0x0, 0x1, 0x2, 0x3
@@ -62,6 +61,27 @@ REGISTER_NAMES = ("ORB", "ORA", "DDRB", "DDRA", "T1C-L", "T1C-H", "T1L-L", "T1L-
 IRQ_CA2, IRQ_CA1, IRQ_SR, IRQ_CB2, IRQ_CB1, IRQ_T2, IRQ_T1 = 0x01, 0x02, 0x04, 0x08, 0x10, 0x20, 0x40
 
 CONTROL_LINES = ("CA1", "CA2", "CB1", "CB2")
+
+# ACR bits (auxiliary control)
+ACR_PA_LATCH = 0x01          # port A inputs latched at the active CA1 edge
+ACR_PB_LATCH = 0x02          # port B inputs latched at the active CB1 edge
+ACR_SR_MODE = 0x1C           # shift register mode, bits 4-2 (0 = off)
+ACR_SR_OUT = 0x10            # ... shifting out
+ACR_T2_COUNT = 0x20          # T2 counts PB6 falling edges instead of phi2
+ACR_T1_CONTINUOUS = 0x40     # T1 free-runs (reloads from its latches) instead of one-shot
+ACR_T1_PB7 = 0x80            # T1 drives PB7
+SR_IN_EXTERNAL, SR_OUT_EXTERNAL = 3, 7     # SR modes shifting under CB1
+
+# PCR bits (peripheral control)
+PCR_CA1_RISING = 0x01        # CA1 active edge rising (else falling)
+PCR_CB1_RISING = 0x10
+PCR_CA2_OUTPUT = 0x08        # CA2 mode 4-7: an output
+PCR_CB2_OUTPUT = 0x80
+# CA2/CB2 modes (PCR bits 3-1 / 7-5)
+C2_IN_FALLING, C2_IN_FALLING_INDEPENDENT, C2_IN_RISING, C2_IN_RISING_INDEPENDENT = 0, 1, 2, 3
+C2_HANDSHAKE, C2_PULSE, C2_LOW, C2_HIGH = 4, 5, 6, 7
+C2_INDEPENDENT = (C2_IN_FALLING_INDEPENDENT, C2_IN_RISING_INDEPENDENT)
+C2_RISING_BIT = 0x02         # in an input mode: active edge rising
 
 
 class VIA6522(PortPins):
@@ -100,6 +120,18 @@ class VIA6522(PortPins):
 
     # ------------------------------------------------------------------ reset / state
 
+    @property
+    def ca2_mode(self) -> int:
+        return (self.pcr >> 1) & 7
+
+    @property
+    def cb2_mode(self) -> int:
+        return (self.pcr >> 5) & 7
+
+    @property
+    def sr_mode(self) -> int:
+        return (self.acr & ACR_SR_MODE) >> 2
+
     def reset(self) -> None:
         """RES: clears ORx, DDRx, ACR, PCR, IFR, IER; timers, latches and SR are kept."""
         now = self.scheduler.now
@@ -129,10 +161,10 @@ class VIA6522(PortPins):
             "PA": self._pins("A", None), "PB": self._pins("B", None),
             "PA_driven": pa_driven, "PB_driven": pb_driven,
             "T1": self.timer_value(1), "T1_latch": self.t1_latch,
-            "T1_mode": ("one-shot", "free-run")[(self.acr >> 6) & 1],
+            "T1_mode": ("one-shot", "free-run")[bool(self.acr & ACR_T1_CONTINUOUS)],
             "T1_running": self._t1_next != NEVER, "PB7_timer": self._t1_pb7,
             "T2": self.timer_value(2), "T2_latch_lo": self.t2_latch_lo,
-            "T2_mode": ("one-shot", "pulse-count")[(self.acr >> 5) & 1],
+            "T2_mode": ("one-shot", "pulse-count")[bool(self.acr & ACR_T2_COUNT)],
             "SR": self.sr, "ACR": self.acr, "PCR": self.pcr,
             "IFR": self._ifr_value(), "IER": self.ier | 0x80, "IRQ": self._irq_level,
             "CA1": self._control_in["CA1"], "CB1": self._control_in["CB1"],
@@ -157,7 +189,7 @@ class VIA6522(PortPins):
         old = self._pins(port, None)
         self._ext[port] = merge_drivers(self._ext[port], mask, levels, release)
         new = self._pins(port, None)
-        if port == "B" and (old & 0x40) and not (new & 0x40) and (self.acr & 0x20):
+        if port == "B" and (old & 0x40) and not (new & 0x40) and (self.acr & ACR_T2_COUNT):
             self._t2_pulse(now)
 
     def set_control(self, line: str, level: int) -> None:
@@ -171,35 +203,35 @@ class VIA6522(PortPins):
             return
         rising = level == 1
         if line == "CA1":
-            if rising == bool(self.pcr & 0x01):
-                if self.acr & 0x01:
+            if rising == bool(self.pcr & PCR_CA1_RISING):
+                if self.acr & ACR_PA_LATCH:
                     self._ira_latch = self._pins("A", now)
                 self.ifr |= IRQ_CA1
-                if (self.pcr >> 1) & 7 == 4:            # handshake: CA2 back high
+                if self.ca2_mode == C2_HANDSHAKE:      # handshake: CA2 back high
                     self._set_ca2_out(1, now)
         elif line == "CB1":
-            if rising == bool(self.pcr & 0x10):
-                if self.acr & 0x02:
+            if rising == bool(self.pcr & PCR_CB1_RISING):
+                if self.acr & ACR_PB_LATCH:
                     self._irb_latch = self._pins("B", now)
                 self.ifr |= IRQ_CB1
-                if (self.pcr >> 5) & 7 == 4:
+                if self.cb2_mode == C2_HANDSHAKE:      # handshake: CB2 back high
                     self._set_cb2_out(1, now)
             self._sr_external_edge(rising, now)
         elif line == "CA2":
-            mode = (self.pcr >> 1) & 7
-            if mode < 4 and rising == bool(mode & 2):
+            mode = self.ca2_mode
+            if mode < C2_HANDSHAKE and rising == bool(mode & C2_RISING_BIT):
                 self.ifr |= IRQ_CA2
         elif line == "CB2":
-            mode = (self.pcr >> 5) & 7
-            if mode < 4 and rising == bool(mode & 2) and not self._sr_uses_cb2():
+            mode = self.cb2_mode
+            if mode < C2_HANDSHAKE and rising == bool(mode & C2_RISING_BIT) and not self._sr_uses_cb2():
                 self.ifr |= IRQ_CB2
         self._after_change(now)
 
     def control_level(self, line: str) -> int:
         """The level on a control line now: the output level for CA2/CB2 outputs."""
-        if line == "CA2" and (self.pcr & 0x08):
+        if line == "CA2" and (self.pcr & PCR_CA2_OUTPUT):
             return self._ca2_out
-        if line == "CB2" and (self.pcr & 0x80):
+        if line == "CB2" and (self.pcr & PCR_CB2_OUTPUT):
             return self._cb2_out
         return self._control_in[line]
 
@@ -209,7 +241,7 @@ class VIA6522(PortPins):
             driven, latch = self.ddra, self.ora
         else:
             driven, latch = self.ddrb, self.orb
-            if self.acr & 0x80:
+            if self.acr & ACR_T1_PB7:
                 driven |= 0x80
                 latch = (latch & 0x7F) | (self._t1_pb7 << 7)
         return (latch & driven) | (~driven & 0xFF), driven
@@ -218,14 +250,14 @@ class VIA6522(PortPins):
         """The T1 (n = 1) or T2 (n = 2) counter at cycle (default now)."""
         c = self.scheduler.now if cycle is None else cycle
         if n == 1:
-            if self.acr & 0x40 and c >= self._t1_next:   # time-outs not processed yet
+            if self.acr & ACR_T1_CONTINUOUS and c >= self._t1_next:   # time-outs not processed yet
                 period = self.t1_latch + 2
                 last = self._t1_next + (c - self._t1_next) // period * period
                 return 0xFFFF if c == last else (self.t1_latch - (c - last - 1)) & 0xFFFF
             if c < self._t1_t0:
                 return 0xFFFF if self._t1_reloaded else self._t1_n0
             return (self._t1_n0 - (c - self._t1_t0)) & 0xFFFF
-        if self.acr & 0x20:
+        if self.acr & ACR_T2_COUNT:
             return self._t2_count
         if c < self._t2_t0:
             return self._t2_n0
@@ -241,14 +273,14 @@ class VIA6522(PortPins):
         if reg == ORB:
             value = self._read_port_b(now)
             if self.ifr & (IRQ_CB1 | IRQ_CB2):
-                self._clear_port_flags(IRQ_CB1, (self.pcr >> 5) & 7)
+                self._clear_port_flags(IRQ_CB1, self.cb2_mode)
                 self._after_change(now)
             return value
         if reg == ORA or reg == ORA_NH:
-            value = self._ira_latch if self.acr & 0x01 else self._pins("A", now)
-            if reg == ORA and (self.ifr & (IRQ_CA1 | IRQ_CA2) or self.pcr & 0x08):
-                self._clear_port_flags(IRQ_CA1, (self.pcr >> 1) & 7)
-                self._ca2_handshake(now)
+            value = self._ira_latch if self.acr & ACR_PA_LATCH else self._pins("A", now)
+            if reg == ORA and (self.ifr & (IRQ_CA1 | IRQ_CA2) or self.pcr & PCR_CA2_OUTPUT):
+                self._clear_port_flags(IRQ_CA1, self.ca2_mode)
+                self._c2_handshake("CA2", self.ca2_mode, now)
                 self._after_change(now)
             return value
         if reg == DDRB:
@@ -292,11 +324,11 @@ class VIA6522(PortPins):
         reg = addr & 0xF
         self._catch_up(self.scheduler.now)
         if reg == ORB:
-            outputs = self.ddrb | (0x80 if self.acr & 0x80 else 0)
-            inputs = self._irb_latch if self.acr & 0x02 else self._pins("B", None)
+            outputs = self.ddrb | (0x80 if self.acr & ACR_T1_PB7 else 0)
+            inputs = self._irb_latch if self.acr & ACR_PB_LATCH else self._pins("B", None)
             return (self.output_levels("B")[0] & outputs) | (inputs & ~outputs & 0xFF)
         if reg == ORA or reg == ORA_NH:
-            return self._ira_latch if self.acr & 0x01 else self._pins("A", None)
+            return self._ira_latch if self.acr & ACR_PA_LATCH else self._pins("A", None)
         if reg in (T1CL, T1CH, T2CL, T2CH):
             value = self.timer_value(1 if reg < T2CL else 2)
             return value & 0xFF if reg & 1 == 0 else value >> 8
@@ -314,18 +346,13 @@ class VIA6522(PortPins):
             self._process(now)
         if reg == ORB:
             self.orb = value
-            self._clear_port_flags(IRQ_CB1, (self.pcr >> 5) & 7)
-            mode = (self.pcr >> 5) & 7
-            if mode == 4:
-                self._set_cb2_out(0, now)
-            elif mode == 5:
-                self._set_cb2_out(0, now)
-                self._set_cb2_out(1, now + 1)
+            self._clear_port_flags(IRQ_CB1, self.cb2_mode)
+            self._c2_handshake("CB2", self.cb2_mode, now)
         elif reg == ORA or reg == ORA_NH:
             self.ora = value
             if reg == ORA:
-                self._clear_port_flags(IRQ_CA1, (self.pcr >> 1) & 7)
-                self._ca2_handshake(now)
+                self._clear_port_flags(IRQ_CA1, self.ca2_mode)
+                self._c2_handshake("CA2", self.ca2_mode, now)
         elif reg == DDRB:
             self.ddrb = value
         elif reg == DDRA:
@@ -348,7 +375,7 @@ class VIA6522(PortPins):
         elif reg == T2CH:
             n = (value << 8) | self.t2_latch_lo
             self.ifr &= ~IRQ_T2
-            if self.acr & 0x20:
+            if self.acr & ACR_T2_COUNT:
                 self._t2_count = n
                 self._t2_armed = True
             else:
@@ -376,63 +403,63 @@ class VIA6522(PortPins):
     # ------------------------------------------------------------------ ports
 
     def _read_port_b(self, now: int) -> int:
-        outputs = self.ddrb | (0x80 if self.acr & 0x80 else 0)
-        inputs = self._irb_latch if self.acr & 0x02 else self._pins("B", now)
+        outputs = self.ddrb | (0x80 if self.acr & ACR_T1_PB7 else 0)
+        inputs = self._irb_latch if self.acr & ACR_PB_LATCH else self._pins("B", now)
         latch, _ = self.output_levels("B")
         return (latch & outputs) | (inputs & ~outputs & 0xFF)
 
     def _clear_port_flags(self, flag1: int, mode2: int) -> None:
         """Port access: clear CA1/CB1, and CA2/CB2 unless that input is 'independent'."""
         flag2 = IRQ_CA2 if flag1 == IRQ_CA1 else IRQ_CB2
-        self.ifr &= ~(flag1 if mode2 in (1, 3) else flag1 | flag2)
+        self.ifr &= ~(flag1 if mode2 in C2_INDEPENDENT else flag1 | flag2)
 
-    def _ca2_handshake(self, now: int) -> None:
-        mode = (self.pcr >> 1) & 7
-        if mode == 4:
-            self._set_ca2_out(0, now)
-        elif mode == 5:
-            self._set_ca2_out(0, now)
-            self._set_ca2_out(1, now + 1)
+    def _c2_handshake(self, line: str, mode: int, now: int) -> None:
+        """The port access that starts a CA2/CB2 handshake (low until the next active
+        CA1/CB1 edge) or pulse (low for one cycle)."""
+        if mode == C2_HANDSHAKE:
+            self._set_c2_out(line, 0, now)
+        elif mode == C2_PULSE:
+            self._set_c2_out(line, 0, now)
+            self._set_c2_out(line, 1, now + 1)
 
     def _set_ca2_out(self, level: int, cycle: int) -> None:
-        if level != self._ca2_out:
-            self._ca2_out = level
-            for callback in self._control_listeners:
-                callback("CA2", level, cycle)
+        self._set_c2_out("CA2", level, cycle)
 
     def _set_cb2_out(self, level: int, cycle: int) -> None:
-        if level != self._cb2_out:
-            self._cb2_out = level
+        self._set_c2_out("CB2", level, cycle)
+
+    def _set_c2_out(self, line: str, level: int, cycle: int) -> None:
+        attr = "_ca2_out" if line == "CA2" else "_cb2_out"
+        if level != getattr(self, attr):
+            setattr(self, attr, level)
             for callback in self._control_listeners:
-                callback("CB2", level, cycle)
+                callback(line, level, cycle)
 
     def _write_pcr(self, value: int, now: int) -> None:
         self.pcr = value
-        ca2 = (value >> 1) & 7
-        cb2 = (value >> 5) & 7
         # manual modes set the level; handshake/pulse idle high; inputs float high
-        self._set_ca2_out(0 if ca2 == 6 else 1, now)
-        self._set_cb2_out(0 if cb2 == 6 else 1, now)
+        self._set_ca2_out(0 if self.ca2_mode == C2_LOW else 1, now)
+        self._set_cb2_out(0 if self.cb2_mode == C2_LOW else 1, now)
 
     # ------------------------------------------------------------------ timers
 
     def _write_acr(self, value: int, now: int) -> None:
         old = self.acr
-        if (old ^ value) & 0x20:
-            if value & 0x20:                      # timed -> pulse counting
+        if (old ^ value) & ACR_T2_COUNT:
+            if value & ACR_T2_COUNT:                      # timed -> pulse counting
                 self._t2_count = self.timer_value(2, now)
                 self._t2_armed = self._t2_next != NEVER
                 self._t2_next = NEVER
             else:                                 # pulse counting -> timed
                 self._t2_t0, self._t2_n0 = now, self._t2_count
                 self._t2_next = now + self._t2_count + 1 if self._t2_armed else NEVER
-        if (old ^ value) & 0x40:
+        if (old ^ value) & ACR_T1_CONTINUOUS:
             v = self.timer_value(1, now)
-            if value & 0x40 and self._t1_next == NEVER:
+            if value & ACR_T1_CONTINUOUS and self._t1_next == NEVER:
                 # switching a fired one-shot to free-run: next time-out at the next $FFFF
                 self._t1_t0, self._t1_n0, self._t1_reloaded = now, v, False
                 self._t1_next = now + v + 1
-        if (old ^ value) & 0x1C:
+        if (old ^ value) & ACR_SR_MODE:
             self._sr_active = False
             self._sr_done = NEVER
         self.acr = value
@@ -462,13 +489,13 @@ class VIA6522(PortPins):
     def _t1_timeouts(self, now: int) -> None:
         first = self._t1_next
         self.ifr |= IRQ_T1
-        if not self.acr & 0x40:                        # one-shot: once, PB7 back high
+        if not self.acr & ACR_T1_CONTINUOUS:           # one-shot: once, PB7 back high
             self._t1_next = NEVER
             self._set_pb7(1, first)
             return
         period = self.t1_latch + 2
         count = 1 + (now - first) // period
-        if self._port_listeners["B"] and self.acr & 0x80 and count < 64:
+        if self._port_listeners["B"] and self.acr & ACR_T1_PB7 and count < 64:
             for k in range(count):                      # each edge at its own cycle
                 self._set_pb7(self._t1_pb7 ^ 1, first + k * period)
         elif count & 1:
@@ -479,18 +506,18 @@ class VIA6522(PortPins):
 
     def _set_pb7(self, level: int, cycle: int) -> None:
         self._t1_pb7 = level
-        if self.acr & 0x80:
+        if self.acr & ACR_T1_PB7:
             self._notify_ports(cycle)
 
     # ------------------------------------------------------------------ shift register
 
     def _sr_uses_cb2(self) -> bool:
-        return bool(self.acr & 0x1C)
+        return bool(self.acr & ACR_SR_MODE)
 
     def _sr_access(self, now: int) -> None:
         """SR read or write: clear IFR2 and start 8 shifts in the timed/external modes."""
         self.ifr &= ~IRQ_SR
-        mode = (self.acr >> 2) & 7
+        mode = self.sr_mode
         self._sr_done = NEVER
         self._sr_active = mode not in (0, 4)
         self._sr_edges = 0
@@ -501,7 +528,7 @@ class VIA6522(PortPins):
         self._after_change(now)
 
     def _sr_external_edge(self, rising: bool, now: int) -> None:
-        if not self._sr_active or (self.acr >> 2) & 7 not in (3, 7) or not rising:
+        if not self._sr_active or self.sr_mode not in (SR_IN_EXTERNAL, SR_OUT_EXTERNAL) or not rising:
             return
         self._sr_shift_one()
         self._sr_edges += 1
@@ -510,7 +537,7 @@ class VIA6522(PortPins):
             self.ifr |= IRQ_SR
 
     def _sr_shift_one(self) -> None:
-        if self.acr & 0x10:             # out: rotate
+        if self.acr & ACR_SR_OUT:       # out: rotate
             self.sr = ((self.sr << 1) | (self.sr >> 7)) & 0xFF
         else:                           # in: CB2 level into bit 0
             self.sr = ((self.sr << 1) | self._control_in["CB2"]) & 0xFF
@@ -539,7 +566,7 @@ class VIA6522(PortPins):
 
     def _reschedule(self, now: int) -> None:
         self._due = min(self._t1_next, self._t2_next, self._sr_done)
-        pb7_watched = bool(self.acr & 0x80 and self._port_listeners["B"])
+        pb7_watched = bool(self.acr & ACR_T1_PB7 and self._port_listeners["B"])
         want = {
             "T1": self._t1_next if (self.ier & ~self.ifr & IRQ_T1) or pb7_watched else NEVER,
             "T2": self._t2_next if self.ier & ~self.ifr & IRQ_T2 else NEVER,
