@@ -103,3 +103,48 @@ def test_step_switch_and_hooks_fall_back_exactly():
         after = m.run(300_000)
         states[engine] = (end_state(m, reason), seen, after, m.cycles, m.bus.ram[:0x10000])
     assert states["step"] == states["translate"] and len(states["step"][1]) > 100
+
+
+# decimal ADC in the middle of a trace that followed a JSR: the engine steps that ADC with
+# py65, at the PC the trace stopped at (the monitor's NOUT does this for every hex digit)
+DECIMAL_MID_TRACE = """
+    ldx #$ff
+    txs
+    ldy #$00
+loop:
+    lda #$27
+    jsr digit
+    sta $0200,y
+    iny
+    bne loop
+hang:
+    jmp hang
+digit:
+    and #$0f
+    sed
+    clc
+    adc #$90
+    adc #$40
+    cld
+    rts
+"""
+
+
+def test_a_decimal_add_after_a_followed_jsr_is_stepped_where_the_trace_stopped():
+    states = {}
+    for engine in ENGINES:
+        m = Machine(MachineConfig(engine=engine).with_rom("Z23+Z22", assemble_monitor(DECIMAL_MID_TRACE)))
+        states[engine] = end_state(m, m.run(40_000))
+    assert_same(states)
+    assert states["step"]["memory"][0x0200:0x0300] == [ord("7")] * 256
+
+
+def test_a_monitor_transcript_under_both_engines():
+    from aim65.frontend.scripted import monitor_sections, run_monitor_keys
+    keys = (SHARED / "conformance-monitor" / "mnemonic_modes.keys").read_text(encoding="latin-1")
+    states = {}
+    for engine in ENGINES:
+        m = machine_with_basic(MachineConfig(engine=engine))
+        reason = run_monitor_keys(m, keys)
+        states[engine] = {**end_state(m, reason), "sections": monitor_sections(m, reason)}
+    assert_same(states)

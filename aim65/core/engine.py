@@ -234,7 +234,11 @@ class TranslatingEngine:
                     self.invalidations[pc] = self.invalidations.get(pc, 0) + 1
                     self.translate(pc, fresh=True)
                     continue
-                # STEP: py65 runs this one (decimal ADC/SBC)
+                # STEP: py65 runs the instruction the trace stopped at (decimal ADC/SBC)
+                pc = cpu.pc
+                cycles = cpu.processorCycles
+                if cycles >= deadline:
+                    break
             # one instruction, exactly as the machine's stepping loop
             fetch = fetchers[pc >> 8]
             if fetch is None:
