@@ -66,6 +66,8 @@ def _string(peek, length: int, ptr: int) -> str:
 
 
 class BasicView:
+    CHRGET_FIRST, CHRGET_LAST = CHRGET_FIRST, CHRGET_LAST     # where the statement loop's CHRGET runs
+
     def __init__(self, peek) -> None:
         self.peek = peek
 

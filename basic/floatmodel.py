@@ -53,8 +53,6 @@ class Fac:
         return (self.m << 8) | self.ext
 
     @property
-    def is_zero(self) -> bool:
-        return self.e == 0
 
     def __repr__(self) -> str:
         return f"Fac({self.e:02X} {self.m:08X} x={self.ext:02X} {'-' if self.sign else '+'})"

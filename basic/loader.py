@@ -13,7 +13,7 @@ TXTTAB, VARTAB, ARYTAB, STREND, MEMSIZ = 0x73, 0x75, 0x77, 0x79, 0x7F
 DEFAULT_TXTTAB = 0x0212
 
 
-class LoadError(Exception):
+class LoadError(ValueError):
     pass
 
 

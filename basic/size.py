@@ -11,12 +11,10 @@ from __future__ import annotations
 
 import os
 import re
-import subprocess
-import sys
 import tempfile
 from pathlib import Path
 
-from aim65.firmware.assemble import OPHIS_SHIM
+from aim65.firmware.assemble import RomBuildError, run_ophis
 
 SRC = Path(__file__).resolve().parent / "src"
 ROM_START, ROM_END = 0xB000, 0xD000
@@ -44,10 +42,10 @@ def measure() -> tuple[dict[str, int], int]:
         main_file.write_text(unpadded + "\n_rom_end:\n")
         try:
             mapf = Path(tmp) / "b.map"
-            proc = subprocess.run([sys.executable, "-c", OPHIS_SHIM, "-q", "-o", str(Path(tmp) / "b.bin"),
-                                   "-m", str(mapf), main_file.name], cwd=SRC, capture_output=True, text=True)
-            if proc.returncode != 0:
-                raise RuntimeError(proc.stdout + proc.stderr)
+            try:
+                run_ophis(SRC, main_file.name, Path(tmp) / "b.bin", mapf)
+            except RomBuildError as exc:
+                raise RuntimeError(str(exc)) from None
             starts: dict[str, int] = {}
             end = 0
             for line in mapf.read_text().splitlines():

@@ -42,9 +42,7 @@ TOKEN = {word: 0x80 + i for i, word in enumerate(KEYWORDS)}
 TK_DATA, TK_REM, TK_PRINT = TOKEN["DATA"], TOKEN["REM"], TOKEN["PRINT"]
 
 TXTTAB = 0x0212
-MEMTOP = 0xA000           # BASIC's hard RAM limit
 INBUF_LEN = 71            # characters the line editor keeps
-MAX_LINE = 63999
 
 # where BASIC keeps the pointers (aim65-basic.md section 4, basic/src/zeropage.oph)
 ZERO_PAGE = {"TXTTAB": 0x73, "VARTAB": 0x75, "ARYTAB": 0x77, "STREND": 0x79,

@@ -1,7 +1,7 @@
 """Time one full default workspace section: the vectorised numpy code against the
 plain per-point loop (the HP 9825 program's order of work), and their ratio.
 
-    /tmp/venv/bin/python benchmarks/workspace.py [--plane x=0] [--repeat 3]
+    .venv/bin/python benchmarks/workspace.py [--plane x=0] [--repeat 3]
 """
 from __future__ import annotations
 

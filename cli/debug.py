@@ -5,7 +5,7 @@ import sys
 from pathlib import Path
 
 from cli.options import UsageError, add_machine_arguments, build_machine
-from cli.session import read_keys
+from cli.session import read_keys, read_program
 
 
 def register(subparsers) -> None:
@@ -33,25 +33,19 @@ def run(args) -> int:
             commands = Path(args.commands).read_text().splitlines()
         except OSError as exc:
             raise UsageError(f"cannot read the command file {args.commands}: {exc.strerror}") from None
-    program = None
-    if args.load:
-        if not args.basic:
-            raise UsageError("--load needs --basic")
-        try:
-            program = Path(args.load).read_text(encoding="latin-1")
-        except OSError as exc:
-            raise UsageError(f"cannot read the program {args.load}: {exc.strerror}") from None
+    if args.load and not args.basic:
+        raise UsageError("--load needs --basic")
+    program = read_program(args.load)
     keys = read_keys(args.keys) if args.keys is not None else ""
     machine = build_machine(args)
     try:
         if args.basic:
-            scripted.boot(machine, enter_basic=True)
-            if program is not None:
-                from basic.loader import load_program
+            if program is None:
+                scripted.boot(machine, enter_basic=True)
+            else:
+                from basic.session import boot_basic
                 dialogue, keys = scripted.split_dialogue(keys or "\n\n")
-                machine.type(dialogue)
-                machine.run(5_000_000)
-                load_program(machine, program)
+                boot_basic(machine, tuple(dialogue.split("\n")[:2]), program)
         if keys:
             machine.type(keys)
         console = Console(Debugger(machine, basic=BasicView(machine.peek)))

@@ -1,8 +1,8 @@
-"""The `aim65` command line (also `python -m aim65`).
+"""The `aim65` command line (also `python -m cli`).
 
-Subcommands are modules with register(subparsers): `basic` and `monitor` here,
-and the later ones (thesis, debug, ik, workspace) wherever they live, each added
-only if its module exists. Bad input gives one line on stderr and exit status 2.
+Every subcommand is a module of this package with `register(subparsers)`, which
+adds its parser and sets `run` (a function of the parsed arguments returning the
+exit status). Bad input gives one line on stderr and exit status 2.
 """
 from __future__ import annotations
 
@@ -10,14 +10,7 @@ import argparse
 import importlib
 import sys
 
-SUBCOMMAND_MODULES = (
-    "cli.basic",
-    "cli.monitor",
-    "cli.thesis",
-    "cli.debug",
-    "cli.ik",
-    "cli.workspace",
-)
+SUBCOMMANDS = ("basic", "monitor", "thesis", "debug", "ik", "workspace")
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -27,43 +20,17 @@ class OneLineParser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
-def _available(module_name: str):
-    """The subcommand's module; None if it is not there yet; an Exception if it fails to import."""
-    try:
-        return importlib.import_module(module_name)
-    except ModuleNotFoundError as exc:
-        if exc.name and module_name.startswith(exc.name):
-            return None       # the module (or its package) is not there yet
-        return exc
-    except Exception as exc:   # a broken subcommand must not take the others down
-        return exc
-
-
-def _register_broken(subparsers, module_name: str, exc: Exception) -> None:
-    name = module_name.rsplit(".", 1)[-1]
-    p = subparsers.add_parser(name, help=f"(unavailable: {exc})", add_help=False)
-    p.add_argument("rest", nargs=argparse.REMAINDER)
-
-    def refuse(args):
-        raise SystemExit(f"aim65: error: the {name} command cannot be loaded: {exc}")
-    p.set_defaults(run=refuse)
-
-
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(prog="aim65", description="A Rockwell AIM-65 with our monitor and BASIC, "
                                                       "driving the thesis robot.")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
-    for name in SUBCOMMAND_MODULES:
-        module = _available(name)
-        if isinstance(module, Exception):
-            _register_broken(subparsers, name, module)
-        elif module is not None and hasattr(module, "register"):
-            module.register(subparsers)
+    for name in SUBCOMMANDS:
+        importlib.import_module(f"cli.{name}").register(subparsers)
     return parser
 
 
 def main(argv=None) -> int:
-    from cli.session import UsageError
+    from cli.options import UsageError
 
     parser = build_parser()
     args = parser.parse_args(argv)

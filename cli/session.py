@@ -37,6 +37,12 @@ def run_session(args, enter_basic: bool) -> int:
     from aim65.frontend import scripted
 
     program = read_program(getattr(args, "load", None))
+    load = None
+    if program is not None:
+        from basic.loader import load_program
+
+        def load(machine):
+            return load_program(machine, program)
     keys = None
     if args.keys is not None:
         keys = read_keys(args.keys)
@@ -46,11 +52,11 @@ def run_session(args, enter_basic: bool) -> int:
     try:
         if keys is not None:
             status = scripted.run(machine, keys, enter_basic=enter_basic, max_cycles=args.max_cycles,
-                                  program=program, out=sys.stdout.buffer, err=sys.stderr)
+                                  load=load, out=sys.stdout.buffer, err=sys.stderr)
         else:
             from aim65.frontend import terminal
             status = terminal.run(machine, enter_basic=enter_basic, max_cycles=args.max_cycles,
-                                  program=program)
+                                  load=load)
         if args.report:
             from aim65.report import write_report
             write_report(args.report, machine)

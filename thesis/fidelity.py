@@ -38,7 +38,7 @@ def vertical_pose_for(listing: str, leg: int, n: int) -> tuple:
 
 
 def special_poses(listing: str) -> list[tuple]:
-    """The cases the issue names: N = 0, 255, 256, 320, PB6 poses, infeasible ones after loaded legs."""
+    """The edge cases: N = 0, 255, 256, 320, PB6 poses, infeasible ones after loaded legs."""
     poses = [(0.0, 0.0, 20.0, 0.0, 0.0, 0.0)]
     for n in (0, 255, 256, 320, 300, 257, 1):
         poses.append(vertical_pose_for(listing, 0, n))

@@ -27,7 +27,6 @@ from __future__ import annotations
 
 from aim65.devices.ports import PortPins
 
-LINES = ("CA1", "CA2", "CB1", "CB2")
 
 
 class _Side:

@@ -29,12 +29,6 @@ class Rom:
     labels: dict[str, int]
     listing: str
 
-    def symbol_at(self) -> dict[int, str]:
-        """Address -> label, for disassembly (first label wins)."""
-        out: dict[int, str] = {}
-        for name, addr in sorted(self.labels.items(), key=lambda kv: kv[0]):
-            out.setdefault(addr, name)
-        return out
 
 
 def cache_dir() -> Path:
@@ -63,6 +57,17 @@ def parse_map(text: str) -> dict[str, int]:
     return labels
 
 
+def run_ophis(src_dir: Path, main: str, binary: Path, map_file: Path, listing: Path | None = None) -> None:
+    """Run Ophis on src_dir/main in a process of its own (its entry point keeps global state);
+    RomBuildError with the assembler's messages if it fails."""
+    cmd = [sys.executable, "-c", OPHIS_SHIM, "-q", "-o", str(binary), "-m", str(map_file)]
+    if listing is not None:
+        cmd += ["-l", str(listing)]
+    proc = subprocess.run(cmd + [main], cwd=src_dir, capture_output=True, text=True)
+    if proc.returncode != 0 or not Path(binary).exists():
+        raise RomBuildError(f"assembling {Path(src_dir) / main} failed:\n{proc.stdout}{proc.stderr}")
+
+
 def assemble(src_dir: Path, main: str, origin: int, size: int, name: str) -> Rom:
     """Assemble src_dir/main (which may .include its siblings) into a ROM of `size` bytes."""
     src_dir = Path(src_dir)
@@ -71,11 +76,7 @@ def assemble(src_dir: Path, main: str, origin: int, size: int, name: str) -> Rom
     binf, mapf, lstf = out.with_suffix(".bin"), out.with_suffix(".map"), out.with_suffix(".lst")
     if not (binf.exists() and mapf.exists() and lstf.exists()):
         tmp = out.with_name(out.name + f".tmp{os.getpid()}")
-        cmd = [sys.executable, "-c", OPHIS_SHIM, "-q", "-o", str(tmp.with_suffix(".bin")),
-               "-m", str(tmp.with_suffix(".map")), "-l", str(tmp.with_suffix(".lst")), main]
-        proc = subprocess.run(cmd, cwd=src_dir, capture_output=True, text=True)
-        if proc.returncode != 0 or not tmp.with_suffix(".bin").exists():
-            raise RomBuildError(f"assembling {src_dir / main} failed:\n{proc.stdout}{proc.stderr}")
+        run_ophis(src_dir, main, tmp.with_suffix(".bin"), tmp.with_suffix(".map"), tmp.with_suffix(".lst"))
         for suffix in (".map", ".lst", ".bin"):
             os.replace(tmp.with_suffix(suffix), out.with_suffix(suffix))
     image = binf.read_bytes()

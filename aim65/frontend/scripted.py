@@ -62,20 +62,19 @@ def split_dialogue(keys: str) -> tuple[str, str]:
     return parts[0] + "\n" + parts[1] + "\n", parts[2]
 
 
-def run_keys(machine, keys: str, max_cycles: int | None = None, program: str | None = None) -> str:
+def run_keys(machine, keys: str, max_cycles: int | None = None, load=None) -> str:
     """Type raw keys (BASIC entered or not) until a key wait with none left; the stop reason.
 
-    max_cycles counts from power-up. With a program, it is placed in memory once
-    the cold start dialogue (the first two lines) has been answered.
+    max_cycles counts from power-up. load(machine), if given, places a program in
+    memory once the cold start dialogue (the first two lines) has been answered.
     """
-    if program is not None:
-        from basic.loader import load_program
+    if load is not None:
         dialogue, keys = split_dialogue(keys)
         machine.type(dialogue)
         reason = machine.run(_budget(machine, max_cycles))
         if reason != "keywait":
             return reason
-        load_program(machine, program)
+        load(machine)
     machine.type(keys)
     return machine.run(_budget(machine, max_cycles))
 
@@ -112,7 +111,7 @@ def monitor_transcript(keys: str, config=None, max_cycles: int | None = MONITOR_
     return monitor_sections(machine, reason)
 
 
-def run(machine, keys: str, enter_basic: bool, max_cycles: int | None = None, program: str | None = None,
+def run(machine, keys: str, enter_basic: bool, max_cycles: int | None = None, load=None,
         out=None, err=None) -> int:
     """The `--keys` front end: prints the transcript; 0 at a key wait, 1 otherwise."""
     out = out or sys.stdout.buffer
@@ -129,7 +128,7 @@ def run(machine, keys: str, enter_basic: bool, max_cycles: int | None = None, pr
         print(f"aim65: {exc}", file=err)
         return 1
     if reason == "keywait":
-        reason = run_keys(machine, keys, max_cycles=max_cycles, program=program)
+        reason = run_keys(machine, keys, max_cycles=max_cycles, load=load)
     out.write(machine.transcript.encode("latin-1"))
     out.flush()
     return _status(machine, reason, max_cycles, err, ends=("keywait",))

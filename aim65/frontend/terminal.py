@@ -112,7 +112,7 @@ class TerminalSession:
 
     # -- the loop ---------------------------------------------------------
 
-    def loop(self, max_cycles: int | None = None, program: str | None = None) -> int:
+    def loop(self, max_cycles: int | None = None, load=None) -> int:
         machine = self.machine
         while not self.quit:
             budget = SLICE_CYCLES
@@ -126,9 +126,9 @@ class TerminalSession:
             self.show_status()
             if reason == "keywait":
                 # the dialogue is over only once BASIC has taken both RETURNs from the queue
-                if program is not None and self.returns_typed >= 2 and not self.typist.queue:
-                    self._load(program)
-                    program = None
+                if load is not None and self.returns_typed >= 2 and not self.typist.queue:
+                    self._load(load)
+                    load = None
                 self.wait_for_key()
             elif reason not in ("limit", None):
                 self.write(f"\r\n[aim65: stopped: {reason} at PC=${machine.cpu.pc:04X}]\r\n")
@@ -152,18 +152,17 @@ class TerminalSession:
                 typist.stop_at_keywait = True
             self.read_available(max(0.0, IDLE_TICK_S - (time.monotonic() - start)))
 
-    def _load(self, program: str) -> None:
-        from basic.loader import LoadError, load_program
+    def _load(self, load) -> None:
         try:
-            end = load_program(self.machine, program)
-        except LoadError as exc:
+            end = load(self.machine)
+        except ValueError as exc:
             self.write(f"\r\n[aim65: --load: {exc}]\r\n")
             return
         self.write(f"[aim65: program loaded, ends at ${end:04X}]\r\n")
 
 
 def run(machine, enter_basic: bool = True, max_cycles: int | None = None,
-        program: str | None = None, on_interrupt=None) -> int:
+        load=None, on_interrupt=None) -> int:
     import termios
     import tty
 
@@ -185,7 +184,7 @@ def run(machine, enter_basic: bool = True, max_cycles: int | None = None,
             return 1
         if enter_basic:
             machine.stream.listeners.append(session.on_terminal_byte)
-        return session.loop(max_cycles, program)
+        return session.loop(max_cycles, load)
     finally:
         if robot is not None:
             session.write(f"\x1b[r\x1b[{session._rows};1H\r\n")
