@@ -130,6 +130,8 @@ def add_machine_arguments(parser: argparse.ArgumentParser, robot: bool = True) -
                         help="write the printer's paper tape to FILE as it is printed")
     parser.add_argument("--step", action="store_true", help="the RUN/STEP switch on STEP at power-up")
     parser.add_argument("--tty", action="store_true", help="the KB/TTY switch on TTY")
+    parser.add_argument("--no-printer", action="store_true",
+                        help="the printer switched off (the monitor then says PRINTER DOWN)")
     parser.add_argument("--engine", choices=ENGINES, default="translate",
                         help="translate: run unchanging code as translated Python (default); "
                              "step: py65 one instruction at a time (the same machine, slower)")
@@ -179,6 +181,7 @@ def check_output_path(path: str | None, option: str) -> None:
 def machine_config(args, with_robot: bool = True) -> MachineConfig:
     """The MachineConfig the options describe (every ROM file read and checked)."""
     config = MachineConfig(ram_kib=args.ram, step=getattr(args, "step", False),
+                           printer=not getattr(args, "no_printer", False),
                            tty=getattr(args, "tty", False), engine=getattr(args, "engine", "translate"))
     if getattr(args, "monitor_rom", None):
         paths = args.monitor_rom.split(",")
