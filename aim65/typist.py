@@ -85,6 +85,10 @@ class _Typist:
 
     def _getky_entry(self, pc: int) -> bool:
         ret, sp = _return_address(self.machine)
+        for stale in [addr for addr in self._returns if addr != ret]:
+            # GETKY is not re-entered while it runs: an older call never returned (ESC)
+            self.machine.remove_fetch_hook(stale, self._getky_return)
+            del self._returns[stale]
         if ret not in self._returns:
             self.machine.add_fetch_hook(ret, self._getky_return)
         self._returns[ret] = sp
@@ -244,6 +248,10 @@ class ScriptTypist(_Typist):
         self.release()
         if pause:
             self._pending = "resume"
+        elif self._returns:
+            # GETKY was entered and has not returned: it handled the key itself (LF,
+            # PRINT, CTRL-PRINT) and waits for another without entering again
+            self._pending = True
 
 
 class HumanTypist(_Typist):
