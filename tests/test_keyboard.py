@@ -180,9 +180,9 @@ def test_a_person_types_in_order_even_while_the_firmware_is_busy():
 
 def test_a_key_getky_handles_itself_is_followed_by_the_next_when_it_scans_again():
     # this GETKY treats Z as LF is treated: acted on inside, then it waits for another key
-    # without entering GETKY again (the typist must see that it still waits)
-    code = KEY_ECHO.replace("    lda keys,x\n    rts\n",
-                            "    lda keys,x\n    cmp #$5a\n    bne +\n    ldx #$07\n    jmp column\n*   rts\n")
+    # in its own loop, without entering GETKY again (the typist must see that it still waits)
+    code = KEY_ECHO.replace("GETKY:\nscan:", "GETKY:\n    nop\nscan:")
+    code = code.replace("    lda keys,x\n    rts\n", "    lda keys,x\n    cmp #$5a\n    beq scan\n    rts\n")
     m = Machine(MachineConfig().with_rom("Z23+Z22", assemble_monitor(code)))
     m.type("AZB")
     assert m.run(5_000_000) == "keywait"
