@@ -18,6 +18,7 @@ from py65.devices.mpu6502 import MPU
 
 from aim65.firmware.assemble import Rom, assemble
 from basic import floatmodel as fm
+from basic.zeropage import ARG, CHRGET, FAC, FACEXT, TXTPTR
 
 SRC = Path(__file__).resolve().parent / "src"
 FLOAT_CORE_FILES = ["floatcore.oph", "floatmuldiv.oph", "floatmulbits.oph", "floatcompare.oph",
@@ -53,7 +54,6 @@ CHRGETROM:
 _done:  rts
 CHRGETEND:
 """
-FAC, ARG, FACEXT, TXTPTR, CHRGET = 0xA9, 0xB1, 0xB8, 0xC6, 0xBF
 RETURN_TRAP = 0x0400          # the routine returns here (an RTS-pushed address + 1)
 TEXT = 0x0300                 # where fin() puts its text
 

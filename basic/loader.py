@@ -9,7 +9,8 @@ check), so this works with a genuine BASIC ROM as well as ours.
 """
 from __future__ import annotations
 
-TXTTAB, VARTAB, ARYTAB, STREND, MEMSIZ = 0x73, 0x75, 0x77, 0x79, 0x7F
+from basic.zeropage import ARYTAB, MEMSIZ, STREND, TXTTAB, VARTAB
+
 DEFAULT_TXTTAB = 0x0212
 
 
