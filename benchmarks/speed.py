@@ -1,6 +1,6 @@
 """Emulation speed: the whole machine running BASIC, against a bare py65 MPU.
 
-    python benchmarks/speed.py [--basic-rom FILE] [--repeat N]
+    python benchmarks/speed.py [--basic-rom FILE] [--repeat N] [--engine step|translate|both]
 
 The machine workload boots the AIM, answers BASIC's cold start dialogue, types
 a FOR loop program and RUN, and times the run until BASIC waits for a key again
@@ -21,8 +21,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from py65.devices.mpu6502 import MPU  # noqa: E402
 
-from aim65.frontend.scripted import boot  # noqa: E402
+from aim65.config import MachineConfig  # noqa: E402
 from aim65.machine import Machine  # noqa: E402
+from basic.build import with_our_basic  # noqa: E402
+from basic.session import boot_basic  # noqa: E402
 
 PROGRAM = ("10 FOR I=1 TO 1500\n"
            "20 A=A+I*2:B=A/3\n"
@@ -58,19 +60,21 @@ def bare_py65(cycles: int) -> float:
     return cpu.processorCycles / (time.process_time() - start)
 
 
-def make_machine(basic_rom=None) -> Machine:
-    return Machine(basic_rom=basic_rom)
+def make_machine(basic_rom=None, engine="translate") -> Machine:
+    config = MachineConfig(engine=engine, printer=False)
+    if basic_rom is None:
+        return Machine(with_our_basic(config))
+    return Machine(config.with_rom("Z26+Z25", basic_rom))
 
 
-def machine_basic(basic_rom=None) -> tuple[float, int, str]:
-    """(cycles per second, cycles, transcript) of the BASIC workload on the whole machine."""
-    m = make_machine(basic_rom)
-    boot(m, enter_basic=True)
-    m.keyboard.type(DIALOGUE)
+def machine_basic(basic_rom=None, engine="translate") -> tuple[float, int, str]:
+    """(cycles per second, cycles, transcript) of the BASIC workload on the whole machine
+    (the printer switched off: the workload is BASIC, not the print head's timing)."""
+    m = make_machine(basic_rom, engine)
+    boot_basic(m)
+    m.type(PROGRAM)
     m.run(50_000_000)
-    m.keyboard.type(PROGRAM)
-    m.run(50_000_000)
-    m.keyboard.type("RUN\n")
+    m.type("RUN\n")
     begin = m.cycles
     start = time.process_time()
     reason = m.run(2_000_000_000)
@@ -84,21 +88,25 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--basic-rom", help="a genuine 8 KiB BASIC image instead of ours")
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--engine", choices=("step", "translate", "both"), default="both")
     args = parser.parse_args(argv)
     basic = Path(args.basic_rom).read_bytes() if args.basic_rom else None
+    engines = ("step", "translate") if args.engine == "both" else (args.engine,)
 
-    best_machine = best_bare = 0.0
+    best = dict.fromkeys(engines, 0.0)
+    best_bare = 0.0
     cycles, transcript = 0, ""
     for _ in range(args.repeat):
-        speed, cycles, transcript = machine_basic(basic)
-        best_machine = max(best_machine, speed)
+        for engine in engines:
+            speed, cycles, transcript = machine_basic(basic, engine)
+            best[engine] = max(best[engine], speed)
         best_bare = max(best_bare, bare_py65(min(cycles, 5_000_000)))
-    ratio = best_machine / best_bare
     last = transcript.rstrip("\n").splitlines()[-3:]
     print(f"BASIC workload: {cycles} emulated cycles per run; output tail {last}")
-    print(f"whole machine : {best_machine / 1e6:6.2f} M cycles/s")
     print(f"bare py65     : {best_bare / 1e6:6.2f} M cycles/s (plain list, CPU-bound loop)")
-    print(f"ratio         : {ratio:6.2f}  (target >= 0.8, and > 4 M cycles/s)")
+    for engine in engines:
+        print(f"machine, {engine:9s}: {best[engine] / 1e6:6.2f} M cycles/s, "
+              f"ratio {best[engine] / best_bare:5.2f} to bare py65")
     return 0
 
 
