@@ -61,20 +61,9 @@ class Robot:
         self.scheduler = scheduler
         self.pps = pps
         self.trace = trace
-        lengths_in = list(lengths_in) if lengths_in is not None else [DEFAULT_LENGTH_IN] * LEGS
-        counters = list(counters) if counters is not None else [length_counts(x) for x in lengths_in]
-        registers = list(registers) if registers is not None else list(counters)
-        for name, values in (("lengths", lengths_in), ("counters", counters), ("registers", registers)):
-            if len(values) != LEGS:
-                raise ValueError(f"{name}: need {LEGS} values, got {len(values)}")
-        now = scheduler.now
-        units = cycles_per_turn(pps)
         self._pa = via.output_levels("A")[0]
         self._pb = via.output_levels("B")[0]
-        clocks = self._clock_levels()
-        self.boards = [ControllerBoard(k, lengths_in[k], counters[k], registers[k], units, now, self._log,
-                                       clock_level=clocks[k])
-                       for k in range(LEGS)]
+        self.boards: list = []
         self._tokens: list = [None] * LEGS
         # observers (the debugger): fn(kind, detail, cycle) for "load" and "pb4" events
         self._listeners: list = []
@@ -82,13 +71,38 @@ class Robot:
         # PB4 can only change at a board's next event: until then a read needs no catch-up.
         self._pb4 = 0
         self._pb4_until = -1
+        self.power_up(lengths_in, counters, registers)
         via.add_port_listener("A", self._port_a_changed)
         via.add_port_listener("B", self._port_b_changed)
         via.set_input_source("B", self._port_b_inputs)
         if trace is not None:
             via.add_write_listener(self._via_written)
+
+    def power_up(self, lengths_in=None, counters=None, registers=None) -> None:
+        """Every board in its power-up state at the current cycle: the legs at lengths_in
+        (default all retracted), the counters at their holes (default INT(32 L) - 496),
+        the registers at the counters (default: nothing moves). The register clocks are
+        at the levels the demultiplexer drives now."""
+        lengths_in = list(lengths_in) if lengths_in is not None else [DEFAULT_LENGTH_IN] * LEGS
+        counters = list(counters) if counters is not None else [length_counts(x) for x in lengths_in]
+        registers = list(registers) if registers is not None else list(counters)
+        for name, values in (("lengths", lengths_in), ("counters", counters), ("registers", registers)):
+            if len(values) != LEGS:
+                raise ValueError(f"{name}: need {LEGS} values, got {len(values)}")
+        now = self.scheduler.now
+        units = cycles_per_turn(self.pps)
+        clocks = self._clock_levels()
+        for k in range(LEGS):
+            self.scheduler.cancel(self._tokens[k])
+            self._tokens[k] = None
+        self.boards = [ControllerBoard(k, lengths_in[k], counters[k], registers[k], units, now, self._log,
+                                       clock_level=clocks[k])
+                       for k in range(LEGS)]
+        self._pb4_until = -1
         for k in range(LEGS):
             self._reschedule(k)
+        if self._listeners:
+            self._pb4_seen = self.movement_complete_at(now)
 
     # -- pins ------------------------------------------------------------------
     @property
