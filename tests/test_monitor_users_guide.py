@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import pytest
 
-from aim65.frontend.scripted import MONITOR_CYCLES
+from aim65.frontend.scripted import monitor_sections, run_monitor_keys
 from basic.session import machine_with_basic
 
 PROGRAM = 0x0300
@@ -98,7 +98,7 @@ class Session:
 
     def __init__(self) -> None:
         self.machine = machine_with_basic()
-        self.machine.set_stop_on_open_bus(True)
+        self.reason = None
         self.type("")                                      # power-up to the first prompt
 
     def type(self, keys: str) -> tuple[list[str], str]:
@@ -106,9 +106,8 @@ class Session:
         m = self.machine
         paper_before = len(self.paper())
         stream_before = len(m.transcript)
-        m.type_keys(keys)
-        reason = m.run(MONITOR_CYCLES)
-        assert reason == "keywait", reason
+        self.reason = run_monitor_keys(m, keys)
+        assert self.reason == "keywait", self.reason
         return self.paper()[paper_before:], m.transcript[stream_before:]
 
     def paper(self) -> list[str]:
@@ -242,6 +241,10 @@ def test_the_users_guide_session_assemble_list_run_trace_dump_and_load_from_tape
     assert printed[-6:] == [disassembly(a) for a, *_ in PROGRAM_LINES]
     session.type(clear_keys(TABLE, 3) + f"*{PROGRAM:04X}\nG\n")
     assert session.memory(TABLE, 3) == TABLE_AFTER_RUN
+    # the transcript's last display line: the BRK's next instruction under the prompt,
+    # and the run ended waiting for a key
+    transcript = monitor_sections(session.machine, session.reason)
+    assert transcript.endswith(f"|{under_prompt(disassembly(PROGRAM_END) + ' ')}| (end)\n")
 
 
 def test_dump_to_the_terminal_and_type_the_records_back_with_L(session):
