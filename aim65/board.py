@@ -31,6 +31,7 @@ from aim65.devices.riot6532 import RIOT6532
 from aim65.devices.via6522 import VIA6522
 
 SYSVIA_KB_SWITCH = 0x08        # PB3: 1 = keyboard, 0 = TTY
+TAPE_READER = (0xEDEA, 0xEEA8)  # the monitor's tape bit reader (monitor reference A11, TAISET..OUTTTY)
 SYSVIA_TTY_IDLE = 0x40         # PB6: the TTY line at rest
 
 
@@ -107,7 +108,11 @@ def build(machine, config: MachineConfig) -> None:
     monitor_image = bytes(bus.ram[0xE000:0x10000])
     machine.printer = PrinterHead(machine.system_via, sched, monitor_image=monitor_image,
                                   powered=config.printer)
-    machine.cassettes = CassetteDecks(machine.system_via, sched)
+    # "the tape reader waits" = the CPU in the monitor's bit reader (TAISET..CKFREQ, $EDEA-$EEA7,
+    # the same stretch in our ROM and the genuine one), not any other poll of port B (the TTY)
+    def tape_reader_waits() -> bool:
+        return TAPE_READER[0] <= machine.cpu.pc < TAPE_READER[1]
+    machine.cassettes = CassetteDecks(machine.system_via, sched, reader_waiting=tape_reader_waits)
 
     set_switches(machine, kb=not config.tty)
     machine.keyboard.attach(machine.riot)

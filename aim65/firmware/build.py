@@ -1,6 +1,6 @@
 """Build our AIM 65 monitor ROM ($E000-$FFFF) from aim65/firmware/monitor/*.oph with Ophis (cached).
 
-    python -m aim65.firmware.build      # assemble, and print the free bytes before each entry point
+    python -m aim65.firmware.build      # assemble, and print the ROM's size
 """
 from __future__ import annotations
 
