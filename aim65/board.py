@@ -108,6 +108,15 @@ def build(machine, config: MachineConfig) -> None:
     machine.printer = PrinterHead(machine.system_via, sched, monitor_image=monitor_image,
                                   powered=config.printer)
     machine.cassettes = CassetteDecks(machine.system_via, sched)
+    for tape in config.tapes:
+        if tape.button == "play":
+            machine.cassettes.play_wav(tape.unit - 1, tape.path)
+        else:
+            machine.cassettes.record_wav(tape.unit - 1, tape.path, config.tape_rate, config.tape_bits)
+    machine.teletype = None
+    if config.tty and config.teletype_baud is not None:
+        from aim65.devices.teletype import Teletype
+        machine.teletype = Teletype(machine.system_via, sched, baud=config.teletype_baud, switch="TTY")
 
     set_switches(machine, kb=not config.tty)
     machine.keyboard.attach(machine.riot)
@@ -118,7 +127,12 @@ def build(machine, config: MachineConfig) -> None:
 
 
 def set_switches(machine, kb: bool = True) -> None:
-    """The system VIA's switch inputs: PB3 the KB/TTY switch, PB6 the idle TTY line."""
+    """The system VIA's switch inputs: PB3 the KB/TTY switch, PB6 the idle TTY line (or, with a
+    teletype attached, the line and the switch as the teletype drives them)."""
+    teletype = getattr(machine, "teletype", None)
+    if teletype is not None:
+        teletype.drive_pins()
+        return
     levels = (SYSVIA_KB_SWITCH if kb else 0) | SYSVIA_TTY_IDLE
     machine.system_via.set_input("B", SYSVIA_KB_SWITCH | SYSVIA_TTY_IDLE, levels)
 

@@ -36,6 +36,10 @@ MAX_RAM_KIB = 40
 ENGINES = ("translate", "step")
 
 
+TAPE_BUTTONS = ("play", "record")
+BAUD_RANGE = (110, 9600)
+
+
 class ConfigError(ValueError):
     """A configuration that cannot be built: the message is one line for the user."""
 
@@ -55,6 +59,15 @@ class RomImage:
 
 
 @dataclass(frozen=True)
+class TapeFile:
+    """A WAV file in a cassette unit (1 or 2) with the recorder's PLAY or RECORD button down."""
+
+    unit: int
+    path: str
+    button: str
+
+
+@dataclass(frozen=True)
 class MachineConfig:
     """An AIM-65's build: see the module docstring for sockets.
 
@@ -68,6 +81,11 @@ class MachineConfig:
     engine: "translate" runs unchanging 6502 code as translated Python
       (`aim65/core/engine.py`), cycle for cycle the same machine as "step",
       which steps py65 one instruction at a time.
+    tapes: WAV files in the cassette units (TapeFile); a unit without one is
+      the ideal deck (`aim65/devices/cassette.py`). tape_rate, tape_bits: how
+      recordings are written.
+    teletype_baud: with tty, a teletype at this rate is attached to the TTY
+      lines (`aim65/devices/teletype.py`, machine.teletype); None: no teletype.
     """
 
     ram_kib: int = 4
@@ -78,6 +96,10 @@ class MachineConfig:
     printer: bool = True
     peripherals: tuple = ()
     engine: str = "translate"
+    tapes: tuple[TapeFile, ...] = ()
+    tape_rate: int = 44_100
+    tape_bits: int = 16
+    teletype_baud: float | None = None
 
     def with_rom(self, where: str | int, data: bytes, name: str = "", labels=None) -> "MachineConfig":
         """This config with an image in a socket ("Z24"), a pair of sockets ("Z26+Z25" for
@@ -90,6 +112,17 @@ class MachineConfig:
         """Raise ConfigError (one line) if the RAM size, a ROM's size or place, or an overlap is wrong."""
         if self.engine not in ENGINES:
             raise ConfigError(f"unknown engine {self.engine!r}: use {' or '.join(ENGINES)}")
+        for tape in self.tapes:
+            if tape.unit not in (1, 2) or tape.button not in TAPE_BUTTONS:
+                raise ConfigError(f"a tape is in unit 1 or 2 with play or record, not {tape}")
+        if len({tape.unit for tape in self.tapes}) != len(self.tapes):
+            raise ConfigError("one WAV file per cassette unit")
+        if self.tape_bits not in (8, 16) or not 8000 <= self.tape_rate <= 192_000:
+            raise ConfigError(f"recordings are 8 or 16 bits at 8000..192000 Hz, not "
+                              f"{self.tape_bits} bits at {self.tape_rate} Hz")
+        if self.teletype_baud is not None and not BAUD_RANGE[0] <= self.teletype_baud <= BAUD_RANGE[1]:
+            raise ConfigError(f"the teletype runs at {BAUD_RANGE[0]}..{BAUD_RANGE[1]} baud, "
+                              f"not {self.teletype_baud:g}")
         if not 1 <= self.ram_kib <= MAX_RAM_KIB:
             raise ConfigError(f"RAM must be 1..{MAX_RAM_KIB} KiB, not {self.ram_kib}")
         ram_top = self.ram_kib * 1024

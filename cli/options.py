@@ -10,7 +10,8 @@ import argparse
 import os
 from pathlib import Path
 
-from aim65.config import ENGINES, MAX_RAM_KIB, ConfigError, MachineConfig, socket_address
+from aim65.config import (BAUD_RANGE, ENGINES, MAX_RAM_KIB, ConfigError, MachineConfig, TapeFile,
+                          socket_address)
 from peripherals.kinematics import PoseError, leg_lengths, parse_pose
 from peripherals.leg import MAX_LENGTH_IN, MIN_LENGTH_IN
 from peripherals.robot import CLOCK_HZ, DEFAULT_LENGTH_IN, DEFAULT_PPS, LEGS, RobotOptions, cycles_per_turn
@@ -107,6 +108,34 @@ def pps_option(text: str) -> float:
     return value
 
 
+def tape_option(text: str) -> tuple[str | None, str]:
+    """[play:|record:]FILE.wav: the button, or None to choose by whether the file exists."""
+    button, sep, path = text.partition(":")
+    if sep and button in ("play", "record") and path:
+        return button, path
+    return None, text
+
+
+def baud_option(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--baud: a rate such as 300 or 9600, not {text!r}") from None
+    if not BAUD_RANGE[0] <= value <= BAUD_RANGE[1]:
+        raise argparse.ArgumentTypeError(f"--baud: {BAUD_RANGE[0]}..{BAUD_RANGE[1]}, not {text}")
+    return value
+
+
+def tape_rate_option(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if not 8000 <= value <= 192_000:
+        raise argparse.ArgumentTypeError(f"--tape-rate: a sample rate in Hz (8000..192000), not {text!r}")
+    return value
+
+
 # -- the options ---------------------------------------------------------------
 
 def add_machine_arguments(parser: argparse.ArgumentParser, robot: bool = True) -> None:
@@ -129,7 +158,28 @@ def add_machine_arguments(parser: argparse.ArgumentParser, robot: bool = True) -
     parser.add_argument("--printer", metavar="FILE",
                         help="write the printer's paper tape to FILE as it is printed")
     parser.add_argument("--step", action="store_true", help="the RUN/STEP switch on STEP at power-up")
-    parser.add_argument("--tty", action="store_true", help="the KB/TTY switch on TTY")
+    group = parser.add_argument_group("cassettes and teletype")
+    for unit in (1, 2):
+        group.add_argument(f"--tape{unit}", type=tape_option, metavar="[play:|record:]FILE.wav",
+                           help=f"a WAV file in cassette unit {unit}: play: plays it, record: records "
+                                "on it (overwriting it); without a prefix an existing file is played, "
+                                "a new one recorded (default: the ideal deck, in memory)")
+    group.add_argument("--tape-rate", type=tape_rate_option, default=44_100, metavar="HZ",
+                       help="sample rate of recorded WAV files (default 44100)")
+    group.add_argument("--tape-bits", type=int, choices=(8, 16), default=16,
+                       help="sample size of recorded WAV files (default 16)")
+    group.add_argument("--tty", action="store_true",
+                       help="the KB/TTY switch on TTY: this terminal is the AIM's teletype")
+    group.add_argument("--tty-pty", action="store_true",
+                       help="the KB/TTY switch on TTY, the teletype on a new pseudo-terminal (its name "
+                            "is printed) for another program to open")
+    group.add_argument("--baud", type=baud_option, default=9600, metavar="RATE",
+                       help="the teletype's rate, 110..9600 (default 9600): the monitor measures it "
+                            "from the RETURN the teletype sends at power-up")
+    group.add_argument("--baud-set", action="store_true",
+                       help="after the monitor's measurement, store RATE's bit time in CNTH30/CNTL30 "
+                            "(as a user may; needed at 150 and 300 baud, where the genuine measurement "
+                            "comes out 256 us long)")
     parser.add_argument("--engine", choices=ENGINES, default="translate",
                         help="translate: run unchanging code as translated Python (default); "
                              "step: py65 one instruction at a time (the same machine, slower)")
@@ -176,10 +226,43 @@ def check_output_path(path: str | None, option: str) -> None:
         raise UsageError(f"{option} {path}: cannot write in that folder")
 
 
+def tape_files(args) -> tuple[TapeFile, ...]:
+    """The --tape1/--tape2 files, each checked: a file to play must be a WAV we can read, a file
+    to record must be creatable."""
+    from aim65.devices.tape_audio import WavError, read_wav
+    out = []
+    for unit in (1, 2):
+        option = getattr(args, f"tape{unit}", None)
+        if option is None:
+            continue
+        button, path = option
+        if button is None:
+            button = "play" if Path(path).exists() else "record"
+        if button == "play":
+            if not Path(path).is_file():
+                raise UsageError(f"--tape{unit} {path}: no such file to play")
+            try:
+                read_wav(path)
+            except WavError as exc:
+                raise UsageError(f"--tape{unit} {path}: {exc}") from None
+        else:
+            check_output_path(path, f"--tape{unit}")
+        out.append(TapeFile(unit, path, button))
+    return tuple(out)
+
+
+def tty_attached(args) -> bool:
+    return bool(getattr(args, "tty", False) or getattr(args, "tty_pty", False))
+
+
 def machine_config(args, with_robot: bool = True) -> MachineConfig:
-    """The MachineConfig the options describe (every ROM file read and checked)."""
-    config = MachineConfig(ram_kib=args.ram, step=getattr(args, "step", False),
-                           tty=getattr(args, "tty", False), engine=getattr(args, "engine", "translate"))
+    """The MachineConfig the options describe (every ROM and tape file read and checked)."""
+    tty = tty_attached(args)
+    config = MachineConfig(ram_kib=args.ram, step=getattr(args, "step", False), tty=tty,
+                           engine=getattr(args, "engine", "translate"), tapes=tape_files(args),
+                           tape_rate=getattr(args, "tape_rate", 44_100),
+                           tape_bits=getattr(args, "tape_bits", 16),
+                           teletype_baud=getattr(args, "baud", 9600) if tty else None)
     if getattr(args, "monitor_rom", None):
         paths = args.monitor_rom.split(",")
         if len(paths) == 1:

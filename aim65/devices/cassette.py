@@ -31,11 +31,29 @@ wave, level 1 before the first change) and all a WAV reader must produce
 
 The deck owns the system VIA's port-B input source (only PB7 is driven from it);
 the teletype drives PB3/PB6 with `set_input`.
+
+A unit may instead hold a WAV file, with one of a recorder's two buttons down
+(`play_wav`, `record_wav`; `tape_audio` does the sound):
+
+- PLAY: the file's sound, decoded to edges, is the tape. Nothing is recorded on it.
+- RECORD: the tape starts blank; what the AIM writes on it is written to the file
+  (in the AIM's tones, with half a second of silence before it) at the end of each
+  tape command (DU13: T1 off PB7 and both relays closed), and on `close`. The
+  deck reads nothing back while its RECORD button is down (PB7 reads 1).
+- Either button is pressed when the AIM first uses the unit: PLAY when the AIM
+  listens (CA2 high, the play setting) with that unit's relay closed, RECORD when
+  it writes with the relay closed; the tape stays at its start until then (the
+  user starts the recorder when the monitor's dialogue has asked for the tape, so
+  the time the monitor spent booting is not tape time). From then on the tape
+  moves as the relay says, as an ideal deck's does.
 """
 from __future__ import annotations
 
 from bisect import bisect_left, bisect_right
 from typing import Callable, Iterable
+
+from aim65.devices import tape_audio
+from aim65.devices.via6522 import PCR_CA2_OUTPUT
 
 CPU_HZ = 1_000_000
 END_OF_TAPE_CYCLES = 3_000_000
@@ -44,8 +62,11 @@ POLL_GAP = 40
 POLL_RUN = 256
 
 RELAY_BITS = (0x10, 0x20)       # PB4: tape 1, PB5: tape 2
+RELAYS = 0x30
 PB7 = 0x80
 ACR_T1_PB7_FREE_RUN = 0xC0
+PLAY, RECORD = "play", "record"
+WAV_LEAD_US = 500_000          # silence before a recording in its WAV file
 
 
 class Tape:
@@ -127,8 +148,16 @@ class CassetteDecks:
         self._pb7_out = 1
         self._last_read = None
         self._poll_run = 0
+        # per unit: None (the ideal deck: always ready), PLAY or RECORD; the WAV file;
+        # whether the button has been pressed yet; a recording not yet written out
+        self.buttons: list[str | None] = [None, None]
+        self.wav_paths: list[str | None] = [None, None]
+        self.wav_options = {"rate": tape_audio.DEFAULT_RATE, "bits": tape_audio.DEFAULT_BITS}
+        self._pressed = [True, True]
+        self._unsaved = [False, False]
         now = scheduler.now
         levels, _ = via.output_levels("B")
+        self._relays = levels
         self._set_motion(levels, now)
         self._pb7_out = (levels >> 7) & 1
         via.add_port_listener("B", self._port_changed)
@@ -156,8 +185,9 @@ class CassetteDecks:
         return self._moving[unit]
 
     def _set_motion(self, levels: int, cycle: int) -> None:
+        self._relays = levels
         for unit, bit in enumerate(RELAY_BITS):
-            moving = bool(levels & bit)
+            moving = bool(levels & bit) and self._pressed[unit]
             if moving != self._moving[unit]:
                 self._anchor_position[unit] = self.position(unit, cycle)
                 self._anchor_clock[unit] = self._clock(cycle)
@@ -182,6 +212,52 @@ class CassetteDecks:
             self._anchor_position[u] = 0
             self._anchor_clock[u] = self._clock(now)
 
+    # ------------------------------------------------------------------ WAV files
+
+    def play_wav(self, unit: int, path) -> None:
+        """Put the sound of a WAV file in unit (0 = tape 1) with PLAY down (tape_audio.WavError
+        if it cannot be read)."""
+        edges = tape_audio.wav_transitions(path)
+        self.tapes[unit] = Tape((round(t), level) for t, level in edges)
+        self._use_button(unit, PLAY, path)
+
+    def record_wav(self, unit: int, path, rate: int | None = None, bits: int | None = None) -> None:
+        """A blank tape in unit with RECORD down; what is recorded goes to the WAV file at path."""
+        self.tapes[unit] = Tape()
+        if rate:
+            self.wav_options["rate"] = rate
+        if bits:
+            self.wav_options["bits"] = bits
+        self._use_button(unit, RECORD, path)
+
+    def _use_button(self, unit: int, button: str, path) -> None:
+        now = self.scheduler.now
+        self._anchor_position[unit] = 0
+        self._anchor_clock[unit] = self._clock(now)
+        self._moving[unit] = False
+        self.buttons[unit], self.wav_paths[unit] = button, str(path)
+        self._pressed[unit] = False
+        self._unsaved[unit] = False
+
+    def _press(self, unit: int, cycle: int) -> None:
+        """The user starts the recorder: the tape moves from its start from now on."""
+        self._pressed[unit] = True
+        self._anchor_position[unit] = 0
+        self._anchor_clock[unit] = self._clock(cycle)
+        self._moving[unit] = False
+        self._set_motion(self._relays, cycle)
+
+    def save(self, unit: int | None = None) -> None:
+        """Write the recordings not yet written to their WAV files."""
+        for u in (0, 1) if unit is None else (unit,):
+            if self.buttons[u] == RECORD and self._unsaved[u]:
+                self._unsaved[u] = False
+                tape_audio.write_tape_wav(self.wav_paths[u], self.tapes[u].transitions,
+                                          lead_us=WAV_LEAD_US, **self.wav_options)
+
+    def close(self) -> None:
+        self.save()
+
     # ------------------------------------------------------------------ recording
 
     @property
@@ -192,13 +268,19 @@ class CassetteDecks:
 
     def _port_changed(self, levels: int, driven: int, cycle: int) -> None:
         pb7 = (levels >> 7) & 1
+        recording = self.recording
         if pb7 != self._pb7_out:
             self._pb7_out = pb7
-            if self.recording:
+            if recording:
                 for unit in (0, 1):
-                    if self._moving[unit]:
+                    if self.buttons[unit] == RECORD and not self._pressed[unit] and levels & RELAY_BITS[unit]:
+                        self._press(unit, cycle)
+                    if self._moving[unit] and self.buttons[unit] != PLAY:
                         self.tapes[unit].record(self.position(unit, cycle), pb7)
+                        self._unsaved[unit] = True
         self._set_motion(levels, cycle)
+        if not recording and levels & RELAYS == RELAYS:
+            self.save()             # DU13 ends every tape command: both relays on, T1 off PB7
 
     # ------------------------------------------------------------------ playing
 
@@ -210,11 +292,22 @@ class CassetteDecks:
             return 1
         return None
 
+    @property
+    def listening(self) -> bool:
+        """CA2 is an output held high: the AIM's play setting (an input CA2 floats high too)."""
+        return bool(self.via.pcr & PCR_CA2_OUTPUT) and self.via.control_level("CA2") == 1
+
     def _pb7_input(self, cycle: int) -> tuple[int, int]:
+        if not all(self._pressed) and self.listening:
+            for unit in (0, 1):
+                if self.buttons[unit] == PLAY and not self._pressed[unit] and self._relays & RELAY_BITS[unit]:
+                    self._press(unit, cycle)
         unit = self.playing_unit()
         if unit is None or self.via.acr & 0x80:
             self._last_read = cycle
             return 0, 0xFF
+        if self.buttons[unit] == RECORD:
+            return PB7, PB7
         tape = self.tapes[unit]
         pos = self.position(unit, cycle)
         self._check_end(tape, pos, cycle)
