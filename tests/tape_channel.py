@@ -11,19 +11,9 @@ from aim65.devices import tape_audio, tape_format
 US = 1_000_000
 
 
-def tape_transitions(stream: bytes, encoding: str = "aim", start: float = 0.0):
-    """The edges of a byte stream as the AIM writes it (level 0 first, as T1 starts)."""
-    return tape_audio.half_cycles_to_transitions(tape_format.byte_half_cycles(stream, encoding), start)
-
-
 def file_transitions(name: str, data: bytes, encoding: str = "aim", gap_us: float = 300_000.0):
     """A T file's blocks one after the other, gap_us of silence between them."""
-    out, t = [], 0.0
-    for block in tape_format.file_blocks(name, data):
-        edges = tape_transitions(tape_format.block_stream(block), encoding, t)
-        out += edges
-        t = edges[-1][0] + gap_us
-    return out
+    return tape_format.tape_edges(tape_format.file_streams(name, data), encoding, gap_us)
 
 
 def _filter(x: np.ndarray, rate: int, low_pass_hz: float | None, high_pass_hz: float | None) -> np.ndarray:

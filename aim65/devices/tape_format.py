@@ -450,7 +450,8 @@ def parse_records_text(text: str) -> list[tuple[int, bytes]]:
 
 
 def text_lines(data: bytes) -> list[str]:
-    """A text file's lines: CR ends a line; LF, $FF and NUL are dropped; ^Z ends the text."""
+    """A text file's lines: CR ends a line; LF, $FF and NUL are dropped; ^Z ends the text; blank
+    lines at the start and the end are left out (SAVE writes a space and a CR first)."""
     end = data.find(bytes([CTRL_Z]))
     if end >= 0:
         data = data[:end]
@@ -458,6 +459,8 @@ def text_lines(data: bytes) -> list[str]:
     lines = text.split("\r")
     while lines and not lines[-1].strip():
         lines.pop()
+    while lines and not lines[0].strip():
+        lines.pop(0)
     return lines
 
 
@@ -472,3 +475,27 @@ def memory_image(records) -> tuple[int, bytes]:
     for address, data in segments:
         image[address - low:address - low + len(data)] = data
     return low, bytes(image)
+
+
+# ---------------------------------------------------------------- streams -> a tape
+
+def tape_edges(streams: list[bytes], encoding: str = "aim", gap_us: float = 0.0,
+               start_us: float = 0.0) -> list[tuple[float, int]]:
+    """The edges (us, level) of byte streams written one after the other, gap_us apart, each
+    starting as the AIM's writer does (T1 started: PB7 to 0, then a change every half-cycle)."""
+    out: list[tuple[float, int]] = []
+    t = start_us
+    for stream in streams:
+        level = 0
+        out.append((t, level))
+        for length in byte_half_cycles(stream, encoding):
+            t += length
+            level ^= 1
+            out.append((t, level))
+        t += gap_us
+    return out
+
+
+def file_streams(name: str, data: bytes, gap: int = GAP) -> list[bytes]:
+    """The block streams of a T file."""
+    return [block_stream(block, gap) for block in file_blocks(name, data)]
