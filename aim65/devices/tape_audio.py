@@ -86,10 +86,10 @@ def transitions_to_samples(transitions, rate: int = DEFAULT_RATE, lead_us: float
     points = np.concatenate([[0.0], times, [max(end, times[-1])]])
     values = np.concatenate([[-levels[0]], levels])          # on [points[i], points[i+1])
     integral = np.concatenate([[0.0], np.cumsum(values * np.diff(points))])
-    bounds = np.arange(n + 1) * (US / rate)
+    bounds = (np.arange(n + 1) - 0.5) * (US / rate)           # sample k is the wave at k / rate
     wave = np.diff(np.interp(bounds, points, integral)) * (rate / US)
     # the fade: by the distance from each sample to its nearest edge
-    middle = (np.arange(n) + 0.5) * (US / rate)
+    middle = np.arange(n) * (US / rate)
     k = np.searchsorted(times, middle)
     before = np.where(k > 0, middle - times[np.maximum(k - 1, 0)], np.inf)
     after = np.where(k < len(times), times[np.minimum(k, len(times) - 1)] - middle, np.inf)
