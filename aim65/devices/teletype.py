@@ -16,6 +16,14 @@ timing; this model is the terminal at the other end, in emulated time:
   `char_gap` idle bit times between characters, each change at its own cycle
   through the scheduler.
 - `switch` is "TTY" or "KB" (PB3).
+- `receiver="tolerant"` (what the host end uses): the AIM's output bits are longer
+  than its measured bit time (reference B6: by the loop, about 26 us, a quarter
+  of a bit at 9600 baud), more than a receiver clocked at `baud` tolerates. This
+  receiver times each character from its own edges, as a terminal that tracks
+  the sender does: the frame's one-bit edge-to-edge intervals (the median of
+  those near the shortest) give the bit time, refined over the data edges, and
+  kept for frames that have no isolated bit; the bits are sampled at their
+  middles by that time from the start edge.
 
 The host end (a pty, a terminal) uses only `send`, `read`/`on_receive`, `baud` and
 `switch`. Call `drive_pins()` again after anything else has driven PB3/PB6.
@@ -29,11 +37,13 @@ CPU_HZ = 1_000_000
 PB2_TX = 0x04       # the AIM transmits
 PB3_SWITCH = 0x08   # 1 = KB, 0 = TTY
 PB6_RX = 0x40       # the AIM receives
+SLOW_LIMIT = 1.4    # the tolerant receiver follows a sender up to 40 % slower than baud
 
 
 class Teletype:
     def __init__(self, via, scheduler, baud: float = 110, switch: str = "TTY",
-                 data_bits: int = 8, stop_bits: int = 2, char_gap: float = 0) -> None:
+                 data_bits: int = 8, stop_bits: int = 2, char_gap: float = 0,
+                 receiver: str = "ideal") -> None:
         self.via = via
         self.scheduler = scheduler
         self.baud = baud
@@ -41,6 +51,8 @@ class Teletype:
         self.stop_bits = stop_bits
         self.char_gap = char_gap
         self.received = bytearray()
+        self.receiver = receiver
+        self.rx_bit_cycles: float | None = None     # the tolerant receiver's estimate
         self.framing_errors = 0
         self.on_receive: list[Callable[[int], None]] = []
         self._switch = switch
@@ -148,16 +160,39 @@ class Teletype:
 
     def _look_for_start(self) -> None:
         """Find the first falling edge at or after the search point and wait for its frame."""
+        slack = SLOW_LIMIT if self.receiver == "tolerant" else 1.0
         for when, level in self._tx_edges:
             if level == 0 and when >= self._search_from:
-                frame_end = when + (self.data_bits + 1.5) * self.bit_cycles
+                frame_end = when + (self.data_bits + 1.5) * self.bit_cycles * slack
                 self._frame_event = self.scheduler.schedule(
                     max(round(frame_end), self.scheduler.now), lambda _c, t0=when: self._decode(t0))
                 return
 
+    def _frame_bit(self, t0: int) -> float:
+        """The tolerant receiver's bit time for the frame starting at t0."""
+        nominal = self.bit_cycles
+        known = self.rx_bit_cycles or nominal
+        edges = [when for when, _ in self._tx_edges
+                 if t0 <= when <= t0 + (self.data_bits + 1.6) * nominal * SLOW_LIMIT]
+        gaps = [b - a for a, b in zip(edges, edges[1:]) if b - a > 0.6 * nominal]
+        one = None
+        if gaps:
+            singles = sorted(g for g in gaps if g < 1.5 * min(gaps))   # the one-bit intervals
+            one = singles[len(singles) // 2]
+        if one is not None and one < 1.5 * nominal:
+            known = one
+        # refine over the data edges: each is a whole number of bits after the start
+        pairs = [(when - t0, round((when - t0) / known)) for when in edges[1:]]
+        pairs = [(d, n) for d, n in pairs if 1 <= n <= self.data_bits]
+        if pairs:
+            known = sum(d for d, _ in pairs) / sum(n for _, n in pairs)
+        if one is not None and one < 1.5 * nominal:
+            self.rx_bit_cycles = known
+        return known
+
     def _decode(self, t0: int) -> None:
         self._frame_event = None
-        t = self.bit_cycles
+        t = self._frame_bit(t0) if self.receiver == "tolerant" else self.bit_cycles
         sample = [self._level_at(t0 + (k + 0.5) * t) for k in range(self.data_bits + 2)]
         if sample[0] != 0:                  # noise: look again after it
             self._search_from = t0 + 1
