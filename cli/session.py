@@ -35,6 +35,10 @@ def read_program(path: str | None) -> str | None:
 def run_session(args, enter_basic: bool) -> int:
     """Build, boot and drive the machine as the options say; the exit status."""
     from aim65.frontend import scripted
+    from cli.options import tty_attached
+    if tty_attached(args) and args.keys is None:
+        from cli.tty import run_tty_session       # the teletype is the terminal
+        return run_tty_session(args, enter_basic)
 
     program = read_program(getattr(args, "load", None))
     keys = None
