@@ -180,6 +180,8 @@ def add_machine_arguments(parser: argparse.ArgumentParser, robot: bool = True) -
                        help="after the monitor's measurement, store RATE's bit time in CNTH30/CNTL30 "
                             "(as a user may; needed at 150 and 300 baud, where the genuine measurement "
                             "comes out 256 us long)")
+    parser.add_argument("--no-printer", action="store_true",
+                        help="the printer switched off (the monitor then says PRINTER DOWN)")
     parser.add_argument("--engine", choices=ENGINES, default="translate",
                         help="translate: run unchanging code as translated Python (default); "
                              "step: py65 one instruction at a time (the same machine, slower)")
@@ -259,6 +261,7 @@ def machine_config(args, with_robot: bool = True) -> MachineConfig:
     """The MachineConfig the options describe (every ROM and tape file read and checked)."""
     tty = tty_attached(args)
     config = MachineConfig(ram_kib=args.ram, step=getattr(args, "step", False), tty=tty,
+                           printer=not getattr(args, "no_printer", False),
                            engine=getattr(args, "engine", "translate"), tapes=tape_files(args),
                            tape_rate=getattr(args, "tape_rate", 44_100),
                            tape_bits=getattr(args, "tape_bits", 16),
