@@ -374,6 +374,8 @@ class Machine:
         self.jump(BASIC_COLD)
 
     def close(self) -> None:
+        """Finish what is open: a cassette recording still to be written, the peripherals."""
+        self.cassettes.close()
         for device in self.peripherals.values():
             close = getattr(device, "close", None)
             if close is not None:

@@ -42,9 +42,10 @@ from __future__ import annotations
 
 from collections import deque
 
-from aim65.firmware.entries import GETKY, MONITOR_ROM_START, RCHEK, ROONEK
+from aim65.firmware.entries import ENTRY_POINTS, GETKY, MONITOR_ROM_START, RCHEK, ROONEK
 from aim65.keynotation import Event, Key
 
+GETTTY = ENTRY_POINTS["GETTTY"]
 HOLD_LIMIT = 50_000          # 50 ms: a key nothing decodes comes up again
 RESUME_HOLD_LIMIT = 5_000_000   # the key resuming a pause waits for the next look (5 s at most)
 BREAK_COLUMNS = 0x7F         # BASIC's break check drives PA7 low alone
@@ -151,6 +152,7 @@ class ScriptTypist(_Typist):
         self.waiting_since: int | None = None
         machine.add_fetch_hook(RCHEK, self._rchek_entry)
         machine.add_fetch_hook(ROONEK, self._roonek_entry)
+        machine.add_fetch_hook(GETTTY, self._gettty_entry)
         self.keyboard.before_scan.append(self._before_scan)
         self.keyboard.after_scan.append(self._after_scan)
 
@@ -158,6 +160,7 @@ class ScriptTypist(_Typist):
         super().detach()
         self.machine.remove_fetch_hook(RCHEK, self._rchek_entry)
         self.machine.remove_fetch_hook(ROONEK, self._roonek_entry)
+        self.machine.remove_fetch_hook(GETTTY, self._gettty_entry)
         self.keyboard.before_scan.remove(self._before_scan)
         self.keyboard.after_scan.remove(self._after_scan)
 
@@ -191,6 +194,14 @@ class ScriptTypist(_Typist):
             return False
         self._press_next()
         return False
+
+    def _gettty_entry(self, pc: int) -> bool:
+        """The firmware waits for a character on the TTY line (IN=L, or the TTY setting);
+        with no teletype attached nothing can come, and keys cannot reach it: the run ends."""
+        if getattr(self.machine, "teletype", None) is not None:
+            return False
+        self.machine.scheduler.request_stop("keywait" if not self.queue else "waiting for the TTY")
+        return True
 
     def _rchek_entry(self, pc: int) -> bool:
         self._look()
