@@ -177,9 +177,15 @@ def add_machine_arguments(parser: argparse.ArgumentParser, robot: bool = True) -
                        help="the teletype's rate, 110..9600 (default 9600): the monitor measures it "
                             "from the RETURN the teletype sends at power-up")
     group.add_argument("--baud-set", action="store_true",
-                       help="after the monitor's measurement, store RATE's bit time in CNTH30/CNTL30 "
-                            "(as a user may; needed at 150 and 300 baud, where the genuine measurement "
-                            "comes out 256 us long)")
+                       help="after the monitor's measurement, store RATE's count in CNTH30/CNTL30 as "
+                            "the measurement gives it without its quirk (as a user may; for 150 and "
+                            "300 baud with --baud-strict, where the genuine measurement comes out 256 us long)")
+    group.add_argument("--baud-strict", action="store_true",
+                       help="the teletype sends and receives at exactly RATE, as a fixed-rate terminal: "
+                            "the genuine routines' limits show (default: after the measurement it "
+                            "sends at the rate the AIM reads at and follows the rate the AIM sends at)")
+    group.add_argument("--tty-fast", action="store_true",
+                       help="run as fast as the host can instead of at the AIM's real speed")
     parser.add_argument("--no-printer", action="store_true",
                         help="the printer switched off (the monitor then says PRINTER DOWN)")
     parser.add_argument("--engine", choices=ENGINES, default="translate",

@@ -4,6 +4,9 @@ and 2400 baud, DELAY/DEHALF."""
 import pytest
 
 from aim65.devices.teletype import CPU_HZ, Teletype
+from aim65.devices.via6522 import VIA6522
+from aim65.firmware.tty_timing import (input_bit_cycles, measured_count, output_bit_cycles,
+                                       quirk_strikes, stored_count)
 from monitor_rig import MonitorRig
 
 CNTH30, CNTL30, DILINK = 0xA417, 0xA418, 0xA406
@@ -225,3 +228,105 @@ def test_outtty_also_writes_the_display_except_lf_and_ff():
     for c in (ord("A"), 0x0A, 0xFF, 0x0D):
         rig.call(rig.labels["OUTTTY"], a=c)
     assert rig.displayed == [ord("A"), 0x0D]
+
+
+# ---------------------------------------------------------------- the timing the ROM gives (tty_timing)
+
+def gettty_samples(count, phase, monkeypatch):
+    """The cycles after the start edge at which GETTTY reads PB6 for bits 0-6, for a
+    count in CNTH30/CNTL30 and a start edge `phase` cycles into the waiting loop."""
+    reads = []
+    original = VIA6522.read
+
+    def read(via, addr):
+        value = original(via, addr)
+        if addr & 0xF == 0:
+            reads.append((via.scheduler.now, value & PB6))
+        return value
+    monkeypatch.setattr(VIA6522, "read", read)
+    rig = MonitorRig("")
+    set_bit_time(rig, count)
+    start = rig.scheduler.now + 100 + phase
+    rig.scheduler.schedule(start, lambda c: rig.via.set_input("B", PB6, 0))
+    rig.call(rig.labels["GETTTY"])
+    seen = next(when for when, level in reads if level == 0)
+    return [when - start for when, _ in reads if when > seen]
+
+
+@pytest.mark.parametrize("count", [40, 61, 64, 67, 100, 377, 3293, 3549, 9051])
+@pytest.mark.parametrize("phase", [0, 3, 6])
+def test_gettty_samples_a_terminal_at_count_plus_56_near_its_bits_middles(count, phase, monkeypatch):
+    samples = gettty_samples(count, phase, monkeypatch)
+    bit = input_bit_cycles(count)
+    assert bit == count + 56
+    assert len(samples) == 7
+    assert all(abs(when - (k + 1.5) * bit) <= 30 for k, when in enumerate(samples)), samples
+
+
+def test_the_quirk_is_predicted_at_150_and_300_baud_only():
+    standard = [110, 150, 300, 600, 1200, 2400, 4800, 9600]
+    assert [baud for baud in standard if quirk_strikes(baud)] == [150, 300]
+
+
+def measure_rate(baud):
+    """A rig after BAUD has measured a RETURN sent at baud, and its teletype."""
+    rig, tty = tty_rig(baud)
+    tty.send(b"\r")
+    rig.call(rig.labels["BAUD"])
+    idle(rig, round(12 * CPU_HZ / baud))          # the rest of the RETURN
+    return rig, tty
+
+
+RATES = [110, 150, 300, 600, 1200, 2400, 4800, 9600]
+
+
+@pytest.mark.parametrize("baud", RATES)
+def test_a_terminal_at_the_rate_the_aim_reads_is_read_right_at_every_rate(baud):
+    # the adapting terminal of cli/tty.py: after the measurement (quirk included) it
+    # sends at count + 56
+    rig, tty = measure_rate(baud)
+    count = stored_count(rig.mem)
+    assert count == pytest.approx(measured_count(baud) + (256 if quirk_strikes(baud) else 0), abs=8)
+    tty.send_bit_cycles = lambda: input_bit_cycles(stored_count(rig.mem))
+    text = b"AIM 65\r" if baud >= 600 else b"K2\r"
+    tty.send(text)
+    assert bytes(rig.call(rig.labels["GETTTY"]) for _ in text) == text
+
+
+@pytest.mark.parametrize("baud", [4800, 9600])
+def test_a_terminal_at_the_nominal_rate_is_misread_above_2400_baud(baud):
+    rig, tty = measure_rate(baud)
+    text = b"AIM 65\r"
+    tty.send(text)
+    assert bytes(rig.call(rig.labels["GETTTY"]) for _ in text) != text
+
+
+@pytest.mark.parametrize("baud, read_right", [(150, True), (300, False)])
+def test_after_the_quirk_a_terminal_at_the_nominal_rate_is_misread_at_300_baud(baud, read_right):
+    # 256 cycles too many per bit: 4 % of a bit at 150 baud, 8 % at 300 (too much by bit 6)
+    rig, tty = measure_rate(baud)
+    tty.send(b"K2\r")
+    assert (bytes(rig.call(rig.labels["GETTTY"]) for _ in range(3)) == b"K2\r") == read_right
+
+
+@pytest.mark.parametrize("baud, read_right", [(150, True), (300, False)])
+def test_after_the_quirk_a_receiver_at_the_nominal_rate_misreads_outtty_at_300_baud(baud, read_right):
+    rig, tty = measure_rate(baud)
+    text = b"AIM 65\r\n"
+    for c in text:
+        rig.call(rig.labels["OUTTTY"], a=c)
+    idle(rig, round(12 * output_bit_cycles(stored_count(rig.mem))))
+    assert (tty.read() == text) == read_right
+
+
+@pytest.mark.parametrize("baud", RATES)
+def test_the_tolerant_receiver_reads_outtty_at_every_rate(baud):
+    rig, tty = measure_rate(baud)
+    tty.receiver = "tolerant"
+    text = b"ROCKWELL AIM 65\r\n" if baud >= 1200 else b"AIM\r\n"
+    for c in text:
+        rig.call(rig.labels["OUTTTY"], a=c)
+    idle(rig, round(12 * output_bit_cycles(stored_count(rig.mem))))
+    assert tty.read() == text
+    assert tty.framing_errors == 0
+    assert tty.rx_bit_cycles == pytest.approx(output_bit_cycles(stored_count(rig.mem)), abs=4)

@@ -14,7 +14,9 @@ timing; this model is the terminal at the other end, in emulated time:
 - Sending (host -> AIM): `send(data)` queues bytes; each goes out on PB6 as a start
   bit, the data bits least significant first and `stop_bits` stop bits, with
   `char_gap` idle bit times between characters, each change at its own cycle
-  through the scheduler.
+  through the scheduler. The bit time is that of `baud`, or, when `send_bit_cycles`
+  is set, what it returns as each character starts (a terminal tuned to the rate the
+  AIM actually reads at: cli/tty.py's adapting mode).
 - `switch` is "TTY" or "KB" (PB3).
 - `receiver="tolerant"` (what the host end uses): the AIM's output bits are longer
   than its measured bit time (reference B6: by the loop, about 26 us, a quarter
@@ -54,6 +56,7 @@ class Teletype:
         self.receiver = receiver
         self.rx_bit_cycles: float | None = None     # the tolerant receiver's estimate
         self.framing_errors = 0
+        self.send_bit_cycles: Callable[[], float] | None = None
         self.on_receive: list[Callable[[int], None]] = []
         self._switch = switch
         self._line = 1                      # PB6 as driven now
@@ -121,7 +124,7 @@ class Teletype:
             return
         self._sending = True
         byte = self._queue.popleft()
-        t = self.bit_cycles
+        t = self.send_bit_cycles() if self.send_bit_cycles else self.bit_cycles
         levels = [0] + [(byte >> i) & 1 for i in range(self.data_bits)] + [1]
         for i, level in enumerate(levels):
             self._at(cycle + i * t, level)
