@@ -178,8 +178,8 @@ def add_machine_arguments(parser: argparse.ArgumentParser, robot: bool = True) -
                             "from the RETURN the teletype sends at power-up")
     group.add_argument("--baud-set", action="store_true",
                        help="after the monitor's measurement, store RATE's count in CNTH30/CNTL30 as "
-                            "the measurement gives it without its quirk (as a user may; for 150 and "
-                            "300 baud with --baud-strict, where the genuine measurement comes out 256 us long)")
+                            "the measurement gives it without its quirk (as a user may; for 300 baud "
+                            "with --baud-strict, where the genuine measurement comes out 256 us long)")
     group.add_argument("--baud-strict", action="store_true",
                        help="the teletype sends and receives at exactly RATE, as a fixed-rate terminal: "
                             "the genuine routines' limits show (default: after the measurement it "

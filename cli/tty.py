@@ -15,11 +15,12 @@ and NUL fill. Two ways to meet the AIM's timing (monitor reference B6):
   edges. Every rate works, 150 and 300 baud with the measurement's quirk too.
 - strict (--baud-strict): a terminal at exactly RATE both ways, as a fixed-rate terminal
   is; the genuine routines' limits show (output unreadable from 2400 baud up, input
-  misread above 2400, 150 and 300 baud misread both ways unless --baud-set).
+  misread above 2400, 300 baud misread both ways unless --baud-set).
 
 With --baud-set the count the measurement gives without its quirk is stored in
-CNTH30/CNTL30 once the measurement is done (at the first OUTTTY or GETTTY). `aim65 basic` types 5 at the first prompt. Ctrl-C on
-the host terminal (or SIGINT) ends the session.
+CNTH30/CNTL30 once the measurement is done (at the first OUTTTY or GETTTY). `aim65 basic`
+types 5 at the first prompt. Ctrl-C on the host terminal (or SIGINT) ends the session.
+docs/tty.md describes the session for users.
 """
 from __future__ import annotations
 
@@ -61,13 +62,16 @@ class TeletypeLink:
         if baud_set:
             machine.add_fetch_hook(OUTTTY, self._set_count)
         baud_entry = machine.labels.get("BAUD")
-        self._measured = False
+        self._return_sent = False
+        # a monitor image without our labels: the keys typed before its first key wait go
+        # out at once (type RETURN after the reset for the measurement, as on the real machine)
+        self.measures_itself = baud_entry is not None
         if baud_entry is not None:
             machine.add_fetch_hook(baud_entry, self._at_baud)
 
     def _at_baud(self, pc) -> bool:
-        if not self._measured:
-            self._measured = True
+        if not self._return_sent:
+            self._return_sent = True
             self.tty.send(bytes([CR]))
         return False
 
@@ -102,7 +106,10 @@ class TeletypeLink:
     def _received(self, byte: int) -> None:
         byte &= 0x7F
         if byte not in (0, 0x7F):
-            os.write(self.out_fd, bytes([byte]))
+            try:
+                os.write(self.out_fd, bytes([byte]))
+            except BlockingIOError:     # a pty nobody reads, full: the character is lost
+                pass
 
     def feed(self, data: bytes) -> None:
         for b in data:
@@ -133,8 +140,10 @@ class TeletypeLink:
                     data = b""
                 if data:
                     self.feed(data)
-            # the monitor already waiting in GETTTY's start-bit loop: type now
-            if self.queue and self.tty.idle and self._waiting_for_a_key():
+            # the monitor already waiting in GETTTY's start-bit loop (or, with a foreign
+            # monitor image, not yet measured): type now
+            if self.queue and self.tty.idle and (self._waiting_for_a_key()
+                                                 or self.first_prompt and not self.measures_itself):
                 self.tty.send(bytes([self.queue.popleft()]))
         return 0
 
@@ -154,6 +163,7 @@ def run_tty_session(args, enter_basic: bool) -> int:
         if getattr(args, "tty_pty", False):
             master, slave = os.openpty()
             termtty.setraw(slave)
+            os.set_blocking(master, False)
             print(f"aim65: the teletype is on {os.ttyname(slave)} at {args.baud:g} baud", flush=True)
             link = TeletypeLink(machine, master, master, enter_basic, args.baud_set, quit_on_ctrl_c=False,
                                 strict=args.baud_strict, paced=not args.tty_fast)
@@ -163,6 +173,8 @@ def run_tty_session(args, enter_basic: bool) -> int:
             termtty.setraw(fd)
             link = TeletypeLink(machine, fd, sys.stdout.fileno(), enter_basic, args.baud_set,
                                 strict=args.baud_strict, paced=not args.tty_fast)
+        if not link.measures_itself:
+            os.write(sys.stderr.fileno(), b"aim65: type RETURN for the monitor to measure the rate\r\n")
         try:
             return link.loop(args.max_cycles)
         except KeyboardInterrupt:

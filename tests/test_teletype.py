@@ -293,30 +293,26 @@ def test_a_terminal_at_the_rate_the_aim_reads_is_read_right_at_every_rate(baud):
     assert bytes(rig.call(rig.labels["GETTTY"]) for _ in text) == text
 
 
-@pytest.mark.parametrize("baud", [4800, 9600])
-def test_a_terminal_at_the_nominal_rate_is_misread_above_2400_baud(baud):
+# what a terminal at exactly the nominal rate gets (cli/tty.py --baud-strict, docs/tty.md):
+# rate: (the AIM reads it right, it reads the AIM right), after BAUD's own measurement
+STRICT = {110: (True, True), 150: (True, True), 300: (False, False), 600: (True, True),
+          1200: (True, True), 2400: (True, False), 4800: (False, False), 9600: (False, False)}
+
+
+@pytest.mark.parametrize("baud", RATES)
+def test_a_terminal_at_the_nominal_rate_meets_the_genuine_limits(baud):
+    # input is read right up to 2400 baud, output up to 1200 (reference B6); at 300 baud
+    # the measurement's quirk (256 cycles too many per bit, 8 %) spoils both ways, at 150
+    # baud (4 %) neither
     rig, tty = measure_rate(baud)
-    text = b"AIM 65\r"
+    text = b"AIM\r"
     tty.send(text)
-    assert bytes(rig.call(rig.labels["GETTTY"]) for _ in text) != text
-
-
-@pytest.mark.parametrize("baud, read_right", [(150, True), (300, False)])
-def test_after_the_quirk_a_terminal_at_the_nominal_rate_is_misread_at_300_baud(baud, read_right):
-    # 256 cycles too many per bit: 4 % of a bit at 150 baud, 8 % at 300 (too much by bit 6)
-    rig, tty = measure_rate(baud)
-    tty.send(b"K2\r")
-    assert (bytes(rig.call(rig.labels["GETTTY"]) for _ in range(3)) == b"K2\r") == read_right
-
-
-@pytest.mark.parametrize("baud, read_right", [(150, True), (300, False)])
-def test_after_the_quirk_a_receiver_at_the_nominal_rate_misreads_outtty_at_300_baud(baud, read_right):
-    rig, tty = measure_rate(baud)
-    text = b"AIM 65\r\n"
+    got_in = bytes(rig.call(rig.labels["GETTTY"]) for _ in text)
+    idle(rig, round(12 * CPU_HZ / baud))
     for c in text:
         rig.call(rig.labels["OUTTTY"], a=c)
     idle(rig, round(12 * output_bit_cycles(stored_count(rig.mem))))
-    assert (tty.read() == text) == read_right
+    assert (got_in == text, tty.read() == text) == STRICT[baud]
 
 
 @pytest.mark.parametrize("baud", RATES)
