@@ -36,9 +36,11 @@ def run_session(args, enter_basic: bool) -> int:
     """Build, boot and drive the machine as the options say; the exit status."""
     from aim65.frontend import scripted
     from cli.options import tty_attached
-    if tty_attached(args) and args.keys is None:
+    if tty_attached(args):
         from cli.tty import run_tty_session       # the teletype is the terminal
-        return run_tty_session(args, enter_basic)
+        if args.keys is None and sys.stdin.isatty():
+            return run_tty_session(args, enter_basic)
+        return run_tty_session(args, enter_basic, read_keys(args.keys or "-").encode("latin-1"))
 
     program = read_program(getattr(args, "load", None))
     load = None

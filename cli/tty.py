@@ -20,6 +20,9 @@ and NUL fill. Two ways to meet the AIM's timing (monitor reference B6):
 With --baud-set the count the measurement gives without its quirk is stored in
 CNTH30/CNTL30 once the measurement is done (at the first OUTTTY or GETTTY). `aim65 basic`
 types 5 at the first prompt. Ctrl-C on the host terminal (or SIGINT) ends the session.
+With --keys (or a stdin that is not a terminal) the keys are typed on the teletype
+instead, unpaced, each at a key wait (none during listings), and the run ends when the
+AIM waits for a key with none left.
 docs/tty.md describes the session for users.
 """
 from __future__ import annotations
@@ -140,19 +143,39 @@ class TeletypeLink:
                     data = b""
                 if data:
                     self.feed(data)
-            # the monitor already waiting in GETTTY's start-bit loop (or, with a foreign
-            # monitor image, not yet measured): type now
-            if self.queue and self.tty.idle and (self._waiting_for_a_key()
-                                                 or self.first_prompt and not self.measures_itself):
-                self.tty.send(bytes([self.queue.popleft()]))
+            self._type_if_waiting()
         return 0
+
+    def run_script(self, keys: bytes, max_cycles: int | None = None) -> int:
+        """Type keys, one at each key wait, unpaced: 0 once the AIM waits for a key with
+        none left, 1 at max_cycles or if the machine stops."""
+        self.feed(keys)
+        self.machine.remove_fetch_hook(RCHEK, self._at_rchek)     # typed ahead, not during listings
+        machine = self.machine
+        while max_cycles is None or machine.cycles < max_cycles:
+            reason = machine.run(SLICE_CYCLES)
+            if reason not in ("limit", None):
+                os.write(self.out_fd, f"\r\n[aim65: stopped: {reason}]\r\n".encode())
+                return 1
+            if not self.queue and not self.first_prompt and self._waiting_for_a_key():
+                return 0
+            self._type_if_waiting()
+        return 1
+
+    def _type_if_waiting(self) -> None:
+        """The monitor already waiting in GETTTY's start-bit loop (or, with a foreign
+        monitor image, not yet measured): type the next key now."""
+        if self.queue and self.tty.idle and (self._waiting_for_a_key()
+                                             or self.first_prompt and not self.measures_itself):
+            self.tty.send(bytes([self.queue.popleft()]))
 
     def _waiting_for_a_key(self) -> bool:
         return self.tty.idle and GETTTY <= self.machine.cpu.pc < GETTTY + GETTTY_WAIT
 
 
-def run_tty_session(args, enter_basic: bool) -> int:
-    """`aim65 monitor|basic --tty|--tty-pty`."""
+def run_tty_session(args, enter_basic: bool, keys: bytes | None = None) -> int:
+    """`aim65 monitor|basic --tty|--tty-pty`; with keys (--keys, or a stdin that is not a
+    terminal) they are typed on the teletype and what it receives goes to stdout."""
     import termios
     import tty as termtty
 
@@ -160,6 +183,10 @@ def run_tty_session(args, enter_basic: bool) -> int:
     machine = build_machine(args)
     saved = None
     try:
+        if keys is not None:
+            link = TeletypeLink(machine, -1, sys.stdout.fileno(), enter_basic, args.baud_set,
+                                quit_on_ctrl_c=False, strict=args.baud_strict, paced=False)
+            return link.run_script(keys, args.max_cycles)
         if getattr(args, "tty_pty", False):
             master, slave = os.openpty()
             termtty.setraw(slave)

@@ -1,7 +1,8 @@
 """`aim65 monitor --tty` over a pseudo-terminal at 300 and 9600 baud: the monitor's
-greeting, M, R and K, then BASIC (5, its dialogue, a line, RUN, LIST), every byte the
-AIM sends checked; --tty-pty on the pty it makes; the strict terminal where the genuine
-routines' limits show (monitor reference B6). The machine runs unpaced (--tty-fast)."""
+greeting, M, R and K (paused and stopped from the teletype), then BASIC (5, its
+dialogue, a line, RUN, LIST), every byte the AIM sends checked; --tty-pty on the pty it
+makes; the strict terminal where the genuine routines' limits show (monitor reference
+B6); real-time pacing. The sessions run unpaced (--tty-fast)."""
 import os
 import re
 import select
@@ -9,6 +10,7 @@ import signal
 import subprocess
 import sys
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
@@ -77,6 +79,11 @@ def talk_to_the_monitor_and_basic(tty, baud):
         tty.expect(b"E182\r\n/")
         tty.type(b"02")
         tty.expect(b"02\r\n E182 D8 CLD \r\n E183 20 JSR EA24\r\n\r\n<")
+        # a key typed during a listing pauses it (RCHEK, reference B6); SPACE goes on, ESC stops
+        tty.type(b"KE182\r03X ")
+        tty.expect(b"K>*=E182\r\n/03\r\n E182 D8 CLD \r\n E183 20 JSR EA24\r\n E186 A9 LDA #BC\r\n\r\n<")
+        tty.type(b"KE182\r00X\x1b")
+        tty.expect(b"K>*=E182\r\n/00\r\n E182 D8 CLD \r\n\r\n<")
     tty.type(b"5")
     tty.expect(b"5>\r\nMEMORY SIZE? ")
     tty.type(b"\r")
@@ -131,30 +138,45 @@ def test_tty_pty_makes_a_pty_for_a_terminal_program():
     assert status == 0
 
 
-def strict_session(baud, keys: bytes, cycles: int, prompts: int = 99, **options) -> bytes:
-    """What a terminal at exactly baud gets from the AIM through a pty, typing keys (one at
-    each key wait), until `cycles` after power-up or the AIM's `prompts`th CR LF <."""
+@contextmanager
+def linked(baud, labels=True, **options):
+    """A machine whose teletype is on a pty in this process (cli/tty.py's link, unpaced unless
+    paced=True): (machine, link, the far end's fd)."""
     machine = Machine(with_our_basic(MachineConfig(tty=True, teletype_baud=baud)))
+    if not labels:
+        machine.labels.clear()
     ours, theirs = os.openpty()
     setraw(theirs)
-    link = TeletypeLink(machine, theirs, theirs, strict=True, paced=False, **options)
-    seen = bytearray()
-
-    def received(byte):
-        seen.append(byte)
-        link.quit = seen.count(b"\n<") >= prompts
-    machine.teletype.on_receive.append(received)
-    os.write(ours, keys)
+    options.setdefault("paced", False)
     try:
-        link.loop(max_cycles=cycles)
-        data = b""
-        while select.select([ours], [], [], 0)[0]:
-            data += os.read(ours, 4096)
-        return data
+        yield machine, TeletypeLink(machine, theirs, theirs, **options), ours
     finally:
         machine.close()
         os.close(ours)
         os.close(theirs)
+
+
+def pending(fd) -> bytes:
+    data = b""
+    while select.select([fd], [], [], 0)[0]:
+        data += os.read(fd, 4096)
+    return data
+
+
+def strict_session(baud, keys: bytes, cycles: int, prompts: int = 99, **options) -> bytes:
+    """What a terminal at exactly baud gets from the AIM through a pty, typing keys (one at
+    each key wait), until `cycles` after power-up or the AIM's `prompts`th CR LF <."""
+    with linked(baud, strict=True, **options) as (machine, link, fd):
+        seen = bytearray()
+
+        def received(byte):
+            if byte & 0x7F not in (0, 0x7F):          # as the link passes them on
+                seen.append(byte & 0x7F)
+            link.quit = seen.count(b"\n<") >= prompts
+        machine.teletype.on_receive.append(received)
+        os.write(fd, keys)
+        link.loop(max_cycles=cycles)
+        return pending(fd)
 
 
 def count_shown(out: bytes) -> int:
@@ -181,20 +203,28 @@ def test_a_strict_terminal_at_300_baud_needs_baud_set():
 
 def test_with_a_monitor_image_without_our_labels_the_first_key_typed_is_measured():
     # (the teletype cannot see where another image measures the rate: the user types RETURN)
-    machine = Machine(with_our_basic(MachineConfig(tty=True, teletype_baud=2400)))
-    machine.labels.clear()
-    ours, theirs = os.openpty()
-    setraw(theirs)
-    link = TeletypeLink(machine, theirs, theirs, paced=False)
-    try:
+    with linked(2400, labels=False) as (machine, link, fd):
         assert not link.measures_itself
         link.loop(max_cycles=100_000)
-        assert not select.select([ours], [], [], 0)[0]          # waiting for the start bit
-        os.write(ours, b"\r")
+        assert pending(fd) == b""                       # waiting for the start bit
+        os.write(fd, b"\r")
         link.loop(max_cycles=600_000)
-        out = os.read(ours, 4096)
-        assert out == GREETING
-    finally:
-        machine.close()
-        os.close(ours)
-        os.close(theirs)
+        assert pending(fd) == GREETING
+
+
+def test_without_tty_fast_the_machine_keeps_to_real_time():
+    with linked(9600, paced=True) as (machine, link, fd):
+        start = time.monotonic()
+        link.loop(max_cycles=150_000)                   # 0.15 s of the AIM's time
+        assert time.monotonic() - start >= 0.14
+        assert pending(fd) == GREETING
+
+
+def test_tty_with_keys_types_them_on_the_teletype_and_prints_what_it_receives(tmp_path):
+    keys = tmp_path / "session.keys"
+    keys.write_bytes(b"\n\n10 PRINT 7*6\nRUN\n")
+    done = subprocess.run([sys.executable, "-m", "cli", "basic", "--no-robot", "--tty", "--baud", "2400",
+                           "--keys", str(keys)], cwd=REPO, capture_output=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout == (GREETING + b"5>\r\nMEMORY SIZE? \r\nWIDTH? \r\n\r\n 3566 BYTES FREE\r\n\r\n"
+                           b"  AIM 65 BASIC V1.1\r\n\r\n10 PRINT 7*6\r\nRUN\r\n 42 \r\n\r\n")
