@@ -37,8 +37,8 @@ def run_session(args, enter_basic: bool) -> int:
     from aim65.frontend import scripted
     from cli.options import tty_attached
     if tty_attached(args):
-        from cli.tty import run_tty_session       # the teletype is the terminal
-        if args.keys is None and sys.stdin.isatty():
+        from cli.tty import run_tty_session       # the teletype is the terminal or a pty
+        if args.keys is None and (args.tty_pty or sys.stdin.isatty()):
             return run_tty_session(args, enter_basic)
         return run_tty_session(args, enter_basic, read_keys(args.keys or "-").encode("latin-1"))
 
