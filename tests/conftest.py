@@ -54,3 +54,15 @@ def basic_machine():
 def robot_rig():
     from rigs import RobotRig
     return RobotRig
+
+
+@pytest.fixture
+def monitor():
+    """Our machine warm-started to the monitor's prompt `<` with the printer off (PRIFLG 0),
+    the display stream emptied (tests/monitor_core_rig.py)."""
+    from monitor_core_rig import CoreRig
+    rig = CoreRig()
+    assert rig.warm_boot() == "keywait"
+    rig.clear_stream()
+    yield rig
+    rig.m.close()

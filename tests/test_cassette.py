@@ -4,34 +4,22 @@ T-format round trips at TSPEED $C7, $5A and $5B, a KIM round trip at $5A, severa
 blocks, a damaged block, rewind, end of tape. The tape is decoded here by the
 reference's rules, independently of the ROM's reader."""
 
-from aim65.core.irq import IrqLine
-from aim65.core.scheduler import Scheduler
 from aim65.devices.cassette import END_OF_TAPE, END_OF_TAPE_CYCLES, CassetteDecks, Tape
 from aim65.devices.via6522 import VIA6522
-from monitor_rig import MonitorRig
+from aim65.firmware.entries import MONITOR_RAM
+from rigs import at, chip_rig
 
-TSPEED, BKFLG = 0xA408, 0xA410
+TSPEED, BKFLG = MONITOR_RAM["TSPEED"], MONITOR_RAM["BKFLG"]
 ORB, DDRB, T1LL, T1CH, T1LH, ACR, PCR = 0x0, 0x2, 0x6, 0x5, 0x7, 0xB, 0xC
 TAPE1, TAPE2 = 0x10, 0x20
 SHORT_LIMIT = 312               # the AIM format's short/long threshold at TSPEED $C7, in cycles
 
 
-class FakeCpu:
-    def __init__(self):
-        self.processorCycles = 0
-
-
 def deck_rig():
-    sched = Scheduler()
-    sched.cpu = FakeCpu()
-    via = VIA6522(sched, IrqLine(sched), name="system VIA")
+    """The decks on a system VIA alone, on a scheduler whose CPU is a cycle counter."""
+    sched, _, via = chip_rig(VIA6522, name="system VIA")
     via.write(DDRB, 0x37)
     return sched, via, CassetteDecks(via, sched)
-
-
-def at(sched, cycle):
-    sched.cpu.processorCycles = cycle
-    sched.run_due()
 
 
 # ---------------------------------------------------------------- decoding a tape here
@@ -76,24 +64,8 @@ def aim_blocks(tape):
     return blocks
 
 
-def fill(rig, start, data):
-    for i, b in enumerate(data):
-        rig.store(start + i, b)
-
-
-def memory(rig, start, n):
-    return [rig.mem(start + i) for i in range(n)]
-
-
 def pattern(n, seed=7):
     return [(seed * 37 + i * 11 + (i * i) % 13) & 0xFF for i in range(n)]
-
-
-def clear_and_rewind(start, n):
-    def action(rig):
-        fill(rig, start, [0] * n)
-        rig.decks.rewind()
-    return action
 
 
 # ---------------------------------------------------------------- the tape
@@ -194,23 +166,22 @@ def test_end_of_tape_when_the_reader_polls_past_the_last_change():
 
 # ---------------------------------------------------------------- the monitor's T files
 
-def t_round_trip(tspeed, start, n, name="AB"):
+def t_round_trip(monitor, tspeed, start, n, name="AB"):
+    """D to a T file on tape 1, memory cleared, rewind, L it back; the data written."""
     data = pattern(n)
-    end = start + n - 1
-    keys = f"D{start:04X} {end:04X}\nT{name}\n1 N"
-    rig = MonitorRig(keys)
-    rig.store(TSPEED, tspeed)
-    fill(rig, start, data)
-    rig.then(clear_and_rewind(start, n), f"LT{name}\n1 ")
-    transcript = rig.run()
-    return rig, data, transcript
+    name += "\n" if len(name) < 5 else ""         # the fifth key of a name ends it
+    monitor.poke(TSPEED, tspeed)
+    monitor.load(start, data)
+    assert monitor.keys(f"D{start:04X} {start + n - 1:04X}\nT{name}1 N") == "keywait"
+    monitor.load(start, [0] * n)
+    assert monitor.keys(f"{{REWIND}}LT{name}1 ") == "keywait"
+    return data
 
 
-def test_t_file_of_several_blocks_at_c7():
-    rig, data, transcript = t_round_trip(0xC7, 0x0300, 256)
-    assert memory(rig, 0x0300, 256) == data
-    assert rig.end_reason == "end"
-    blocks = aim_blocks(rig.decks.tapes[0])
+def test_t_file_of_several_blocks_at_c7(monitor):
+    data = t_round_trip(monitor, 0xC7, 0x0300, 256)
+    assert monitor.memory(0x0300, 256) == data
+    blocks = aim_blocks(monitor.tapes.tapes[0])
     numbers = [b[1][0] for b in blocks]
     assert numbers == list(range(len(blocks))) and len(blocks) >= 4
     for sync, body, _ in blocks:
@@ -221,18 +192,17 @@ def test_t_file_of_several_blocks_at_c7():
     stream = b"".join(bytes(b[1][1:80]) for b in blocks)[5:]
     assert stream[0] == 0x0D and stream[1] == ord(";") and stream[2] == 24
     assert stream[3:5] == b"\x03\x00" and list(stream[5:29]) == data[:24]
-    assert rig.decks.tapes[1].blank
+    assert monitor.tapes.tapes[1].blank
     # the block numbers at column 18-19 while writing and reading, then the LOAD line
-    out = transcript.split("\n=== printer ===")[0]
     numbers = "".join(f"{k:02X}" for k in range(len(blocks)))
-    assert out.endswith(f"OUT=T F=AB T=1\n{numbers[:-2]}MORE?N{numbers[-2:]}\n\n"
-                        f"<L>IN=T F=AB T=1\n00 SRCH F=AB    BLK= 00 LOAD{numbers[2:]}\n\n<")
+    assert monitor.stream.endswith(f"OUT=T F=AB T=1\n{numbers[:-2]}MORE?N{numbers[-2:]}\n\n"
+                                   f"<L>IN=T F=AB T=1\n00 SRCH F=AB    BLK= 00 LOAD{numbers[2:]}\n\n<")
 
 
-def test_t_file_at_kim_speed_5a():
-    rig, data, _ = t_round_trip(0x5A, 0x0340, 8, name="TONES")
-    assert memory(rig, 0x0340, 8) == data
-    lengths = sorted({length for _, length in half_cycles(rig.decks.tapes[0])[2:]})
+def test_t_file_at_kim_speed_5a(monitor):
+    data = t_round_trip(monitor, 0x5A, 0x0340, 8, name="TONES")
+    assert monitor.memory(0x0340, 8) == data
+    lengths = sorted({length for _, length in half_cycles(monitor.tapes.tapes[0])[2:]})
     assert lengths == [130, 204]             # after the lead-in: the KIM tones, latch $80 / $CA + 2
 
 
@@ -247,91 +217,99 @@ def kim_bursts(tape):
             high += 1
         else:
             low += 1
-    return bursts
+    return bursts + [(high, low)]
 
 
-def test_t_file_at_kim_speed_5b_has_the_3x_bursts():
-    rig, data, _ = t_round_trip(0x5B, 0x0380, 4, name="FAST")
-    assert memory(rig, 0x0380, 4) == data
-    bursts = set(kim_bursts(rig.decks.tapes[0])[2:-2])
+def kim_bytes(bursts):
+    """The bytes of KIM-tone bits (B5: a 1 has less high tone than low, a 0 more),
+    least significant bit first."""
+    bits = [1 if high < low else 0 for high, low in bursts]
+    return bytes(sum(bit << k for k, bit in enumerate(bits[i:i + 8])) for i in range(0, len(bits) - 7, 8))
+
+
+def test_t_file_at_kim_speed_5b_has_the_3x_bursts(monitor):
+    data = t_round_trip(monitor, 0x5B, 0x0380, 4, name="FAST")
+    assert monitor.memory(0x0380, 4) == data
+    bursts = set(kim_bursts(monitor.tapes.tapes[0])[2:-2])
     assert bursts == {(6, 8), (12, 4)}        # 1: H high + 2L low, 0: 2H + L (H = 6, L = 4)
 
 
-def test_kim_file_round_trip_at_5a():
+def test_kim_file_round_trip_at_5a(monitor):
     start, n = 0x0300, 12
     data = pattern(n, seed=3)
-    rig = MonitorRig(f"D{start:04X} {start + n:04X}\nKAB\n1 ")    # K dumps FROM up to TO-1
-    rig.store(TSPEED, 0x5A)
-    fill(rig, start, data)
-    rig.then(clear_and_rewind(start, n), "LKAB\n1 ")
-    out = rig.run().split("\n=== printer ===")[0]
-    assert memory(rig, start, n) == data
-    assert rig.mem(start + n) == 0
-    assert rig.mem(BKFLG) == 0x01            # a KIM dump leaves BKFLG on
-    assert out.endswith("<D>\nFROM=0300  TO=030C\nOUT=K F=AB T=1\n\n\n<L>IN=K F=AB T=1\n\n\n<")
-    bursts = set(kim_bursts(rig.decks.tapes[0])[2:-2])
-    assert bursts == {(18, 24), (36, 12)}
+    monitor.poke(TSPEED, 0x5A)
+    monitor.load(start, data)
+    monitor.keys(f"D{start:04X} {start + n:04X}\nKAB\n1 ")     # K dumps FROM up to TO-1
+    monitor.load(start, [0] * n)
+    monitor.keys("{REWIND}LKAB\n1 ")
+    assert monitor.memory(start, n) == data
+    assert monitor.peek(start + n) == 0
+    assert monitor.peek(BKFLG) == 0x01            # a KIM dump leaves BKFLG on
+    assert monitor.stream == "D>\nFROM=0300  TO=030C\nOUT=K F=AB T=1\n\n\n<L>IN=K F=AB T=1\n\n\n<"
+    # the file (A7): sync, '*', the ID, the start address low and high, the data, '/', the
+    # checksum low and high, all as hex characters, two EOT
+    bursts = kim_bursts(monitor.tapes.tapes[0])[1:]       # after the lead-in's half burst
+    checksum = (start & 0xFF) + (start >> 8) + sum(data)
+    hexes = "".join(f"{b:02X}" for b in [start & 0xFF, start >> 8] + data)
+    file = b"\x16" * 32 + f"*AB{hexes}/{checksum & 0xFF:02X}{checksum >> 8:02X}".encode() + b"\x04\x04"
+    assert kim_bytes(bursts) == file
+    # each 1 is H = 18 high half-cycles and 2L = 24 low ones, each 0 2H high and L low; the
+    # last bit of '*' has one low half-cycle more: after it the writer works out the ID
+    # from the name (KIMID) while the low tone goes on
+    star_end = 33 * 8 - 1
+    shapes = [(18, 24) if high < low else (36, 12) for high, low in bursts]
+    shapes[star_end] = (shapes[star_end][0], shapes[star_end][1] + 1)
+    assert bursts[:-1] == shapes[:-1]                    # the last low tone ends with the write
 
 
-def test_kim_load_searches_past_another_id():
+def test_kim_load_searches_past_another_id(monitor):
     start = 0x0300
-    rig = MonitorRig(f"D{start:04X} {start + 4:04X}\nK12\n1 ")
-    rig.store(TSPEED, 0x5B)
-    fill(rig, start, [1, 2, 3, 4])
-    rig.then(lambda r: None, f"D{start:04X} {start + 4:04X}\nK34\n1 ")
-    rig.then(lambda r: (fill(r, start, [5, 6, 7, 8])), "")
-    rig.then(clear_and_rewind(start, 4), "LK34\n1 ")
-    rig.run()
-    assert memory(rig, start, 4) == [1, 2, 3, 4]    # the second file holds the first data
+    monitor.poke(TSPEED, 0x5B)
+    monitor.load(start, [1, 2, 3, 4])
+    monitor.keys(f"D{start:04X} {start + 4:04X}\nK12\n1 ")
+    monitor.keys(f"D{start:04X} {start + 4:04X}\nK34\n1 ")
+    monitor.load(start, [0] * 4)
+    monitor.keys("{REWIND}LK34\n1 ")
+    assert monitor.memory(start, 4) == [1, 2, 3, 4]    # the second file holds the first data
+    assert monitor.stream.endswith("<L>IN=K F=34 T=1\n\n\n<")
 
 
-def test_damaged_block_is_an_error_not_a_silent_load():
+def test_damaged_block_is_an_error_not_a_silent_load(monitor):
     data = pattern(128, seed=5)
-    rig = MonitorRig("D0300 037F\nTAB\n1 N")
-    fill(rig, 0x0300, data)
-
-    def damage(r):
-        blocks = aim_blocks(r.decks.tapes[0])
-        assert len(blocks) == 3
-        middle = blocks[1][2] + 10 * 8 * 1200         # some 10 bytes into block 1
-        r.decks.tapes[0].erase_between(middle, middle + 30_000)
-        fill(r, 0x0300, [0] * 128)
-        r.decks.rewind()
-    rig.then(damage, "LTAB\n1 ")
-    out = rig.run().split("\n=== printer ===")[0]
-    tail = out[out.index("<L>IN=T F=AB T=1"):]
+    monitor.load(0x0300, data)
+    monitor.keys("D0300 037F\nTAB\n1 N")
+    blocks = aim_blocks(monitor.tapes.tapes[0])
+    assert len(blocks) == 3
+    middle = blocks[1][2] + 10 * 8 * 1200         # some 10 bytes into block 1
+    monitor.tapes.tapes[0].erase_between(middle, middle + 30_000)
+    monitor.load(0x0300, [0] * 128)
+    monitor.keys("{REWIND}LTAB\n1 ")
+    tail = monitor.stream[monitor.stream.index("<L>IN=T F=AB T=1"):]
     assert tail.endswith("LOAD01\n ERROR      \n<"), tail         # block 1 is bad
-    loaded = memory(rig, 0x0300, 128)
+    loaded = monitor.memory(0x0300, 128)
     assert loaded != data and loaded[:48] == data[:48]       # the records of block 0 were loaded
 
 
-def test_verify_reads_the_file_and_checks_its_blocks():
-    rig = MonitorRig("D0300 037F\nTAB\n1 N")
-    fill(rig, 0x0300, pattern(128))
-    rig.then(lambda r: r.decks.rewind(), "3TAB\n1 ")
-    out = rig.run().split("\n=== printer ===")[0]
-    assert out.endswith("<3>IN=T F=AB T=1\n00 SRCH F=AB    BLK= 00 LOAD0102\n\n<")
+def test_verify_reads_the_file_and_checks_its_blocks(monitor):
+    monitor.load(0x0300, pattern(128))
+    monitor.keys("D0300 037F\nTAB\n1 N{REWIND}3TAB\n1 ")
+    assert monitor.stream.endswith("<3>IN=T F=AB T=1\n00 SRCH F=AB    BLK= 00 LOAD0102\n\n<")
 
 
-def test_without_rewind_the_search_runs_to_the_end_of_tape():
-    rig = MonitorRig("D0300 0307\nTAB\n1 NLTAB\n1 ")
-    rig.run()
-    assert rig.end_reason == END_OF_TAPE
+def test_without_rewind_the_search_runs_to_the_end_of_tape(monitor):
+    assert monitor.keys("D0300 0307\nTAB\n1 NLTAB\n1 ") == END_OF_TAPE
 
 
-def test_a_name_not_on_the_tape_ends_at_the_end_of_tape():
-    rig = MonitorRig("D0300 0307\nTAB\n1 N")
-    rig.then(lambda r: r.decks.rewind(), "LTZZ\n1 ")
-    out = rig.run()
-    assert rig.end_reason == END_OF_TAPE
-    assert out.split("\n=== printer ===")[0].endswith("<L>IN=T F=ZZ T=1\n00 SRCH F=AB    BLK= 00")
-    assert out.endswith("| SRCH F=AB    BLK=00| (end of tape)\n")
+def test_a_name_not_on_the_tape_ends_at_the_end_of_tape(monitor):
+    assert monitor.keys("D0300 0307\nTAB\n1 N{REWIND}LTZZ\n1 ") == END_OF_TAPE
+    assert monitor.stream.endswith("<L>IN=T F=ZZ T=1\n00 SRCH F=AB    BLK= 00")
+    assert monitor.display == " SRCH F=AB    BLK=00"
 
 
-def test_tape_two_records_and_plays_alone():
-    rig = MonitorRig("D0300 0303\nTAB\n2 N")
-    fill(rig, 0x0300, [9, 8, 7, 6])
-    rig.then(clear_and_rewind(0x0300, 4), "LTAB\n2 ")
-    rig.run()
-    assert rig.decks.tapes[0].blank and not rig.decks.tapes[1].blank
-    assert memory(rig, 0x0300, 4) == [9, 8, 7, 6]
+def test_tape_two_records_and_plays_alone(monitor):
+    monitor.load(0x0300, [9, 8, 7, 6])
+    monitor.keys("D0300 0303\nTAB\n2 N")
+    monitor.load(0x0300, [0] * 4)
+    monitor.keys("{REWIND}LTAB\n2 ")
+    assert monitor.tapes.tapes[0].blank and not monitor.tapes.tapes[1].blank
+    assert monitor.memory(0x0300, 4) == [9, 8, 7, 6]
