@@ -22,6 +22,7 @@ from dataclasses import dataclass
 
 from aim65.config import MONITOR_SOCKETS, SOCKETS, MachineConfig, RomImage
 from aim65.core.bus import Region
+from aim65.firmware.entries import ENTRY_POINTS
 from aim65.devices.cassette import CassetteDecks
 from aim65.devices.display import Display
 from aim65.devices.keyboard import Keyboard
@@ -31,6 +32,7 @@ from aim65.devices.riot6532 import RIOT6532
 from aim65.devices.via6522 import VIA6522
 
 SYSVIA_KB_SWITCH = 0x08        # PB3: 1 = keyboard, 0 = TTY
+TAPE_READER = (ENTRY_POINTS["TAISET"], ENTRY_POINTS["OUTTTY"])   # the monitor's tape bit reader (B5)
 SYSVIA_TTY_IDLE = 0x40         # PB6: the TTY line at rest
 
 
@@ -107,7 +109,20 @@ def build(machine, config: MachineConfig) -> None:
     monitor_image = bytes(bus.ram[0xE000:0x10000])
     machine.printer = PrinterHead(machine.system_via, sched, monitor_image=monitor_image,
                                   powered=config.printer)
-    machine.cassettes = CassetteDecks(machine.system_via, sched)
+    # "the tape reader waits" = the CPU in the monitor's bit reader (TAISET..CKFREQ, $EDEA-$EEA7,
+    # the same stretch in our ROM and the genuine one), not any other poll of port B (the TTY)
+    def tape_reader_waits() -> bool:
+        return TAPE_READER[0] <= machine.cpu.pc < TAPE_READER[1]
+    machine.cassettes = CassetteDecks(machine.system_via, sched, reader_waiting=tape_reader_waits)
+    for tape in config.tapes:
+        if tape.button == "play":
+            machine.cassettes.play_wav(tape.unit - 1, tape.path)
+        else:
+            machine.cassettes.record_wav(tape.unit - 1, tape.path, config.tape_rate, config.tape_bits)
+    machine.teletype = None
+    if config.tty and config.teletype_baud is not None:
+        from aim65.devices.teletype import Teletype
+        machine.teletype = Teletype(machine.system_via, sched, baud=config.teletype_baud, switch="TTY")
 
     set_switches(machine, kb=not config.tty)
     machine.keyboard.attach(machine.riot)
@@ -118,7 +133,12 @@ def build(machine, config: MachineConfig) -> None:
 
 
 def set_switches(machine, kb: bool = True) -> None:
-    """The system VIA's switch inputs: PB3 the KB/TTY switch, PB6 the idle TTY line."""
+    """The system VIA's switch inputs: PB3 the KB/TTY switch, PB6 the idle TTY line (or, with a
+    teletype attached, the line and the switch as the teletype drives them)."""
+    teletype = getattr(machine, "teletype", None)
+    if teletype is not None:
+        teletype.drive_pins()
+        return
     levels = (SYSVIA_KB_SWITCH if kb else 0) | SYSVIA_TTY_IDLE
     machine.system_via.set_input("B", SYSVIA_KB_SWITCH | SYSVIA_TTY_IDLE, levels)
 

@@ -10,7 +10,7 @@ import argparse
 import importlib
 import sys
 
-SUBCOMMANDS = ("basic", "monitor", "thesis", "debug", "ik", "workspace")
+SUBCOMMANDS = ("basic", "monitor", "thesis", "debug", "ik", "workspace", "tape")
 
 
 class OneLineParser(argparse.ArgumentParser):
