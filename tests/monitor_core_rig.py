@@ -66,6 +66,8 @@ def tty_bit_count(baud: float) -> int:
 
 
 class CoreRig:
+    """One AIM 65 with our monitor (see the module docstring); `m` is the Machine."""
+
     def __init__(self, *, printer: bool = True, basic: bool = False, step: bool = False,
                  ram_kib: int = 4) -> None:
         config = MachineConfig(step=step, ram_kib=ram_kib, printer=printer)
@@ -243,14 +245,17 @@ class CoreRig:
 
     # -- the teletype ------------------------------------------------------------
 
-    def attach_teletype(self, baud: float = 1200, switch: str = "KB") -> Teletype:
-        """A teletype on the TTY lines with the bit time set for its rate, as the reset
-        on TTY measures it. From now on the machine also stops ("ttywait") when GETTTY
-        waits for a character and the teletype has none on its way."""
-        tty = self.teletype = Teletype(self.m.system_via, self.m.scheduler, baud=baud, switch=switch)
+    def attach_teletype(self, baud: float = 1200, switch: str = "KB",
+                        wait_stops: bool = True) -> Teletype:
+        """A teletype on the TTY lines (machine.teletype) with the bit time set for its rate,
+        as the reset on TTY measures it. With wait_stops, the machine also stops
+        ("ttywait") when GETTTY waits for a character and none is on its way (`send`)."""
+        tty = self.teletype = self.m.teletype = Teletype(self.m.system_via, self.m.scheduler,
+                                                         baud=baud, switch=switch)
         self.poke(CNTH30, tty_bit_count(baud) >> 8)
         self.poke(CNTL30, tty_bit_count(baud) & 0xFF)
-        self.m.add_fetch_hook(label("GETTTY"), self._tty_wait)
+        if wait_stops:
+            self.m.add_fetch_hook(label("GETTTY"), self._tty_wait)
         return tty
 
     def _tty_wait(self, pc: int) -> bool:

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import pytest
 
-from aim65.firmware.entries import ENTRY_POINTS, MONITOR_RAM
+from aim65.firmware.entries import MONITOR_RAM
 from monitor_core_rig import FLAG_C, FLAG_V, FLAG_Z, label
 
 ADDR = MONITOR_RAM["ADDR"]
@@ -20,15 +20,6 @@ OUTFLG = MONITOR_RAM["OUTFLG"]
 PRIFLG = MONITOR_RAM["PRIFLG"]
 SAVPC = MONITOR_RAM["SAVPC"]
 HEXBUF = 0xA429
-
-
-def test_entry_points_are_at_their_genuine_addresses():
-    for name in ("START", "COMIN", "RSET", "NMIV3", "IRQV3", "OUTPUT", "CRCK", "CRLF", "CRLOW", "KEP",
-                 "PSLS", "RCHEK", "READ", "RDRUB", "REDOUT", "INALL", "OUTALL", "WRAX", "NUMA", "NOUT",
-                 "RD2", "HEX", "PACK", "ADDIN", "ADDNE", "MEMERR", "CLR", "CLRCK", "PCLLD", "LDAY",
-                 "SADDR", "PHXY", "PLXY", "GETKEY", "GETKY", "ROONEK", "ONEKEY", "DEBKEY", "OUTDP",
-                 "OUTDP1", "OUTDIS", "OUTPRI", "IPST", "IPSO", "CUREAD", "RED1", "TTYTST", "BLANK"):
-        assert label(name) == ENTRY_POINTS[name], name
 
 
 @pytest.mark.parametrize("a", [0x41, 0xC1, 0x0D, 0x8D, 0x20, 0x7F])

@@ -21,9 +21,9 @@ def set_bit_time(monitor, count):
 
 @pytest.fixture
 def tty_at(monitor):
-    """tty_at(baud, **options): a teletype (switch on TTY) on the machine's TTY lines."""
-    def tty_at(baud, **options):
-        return Teletype(monitor.m.system_via, monitor.m.scheduler, baud=baud, **options)
+    """tty_at(baud): a teletype (switch on TTY) attached to the machine's TTY lines."""
+    def tty_at(baud):
+        return monitor.attach_teletype(baud, switch="TTY", wait_stops=False)
     return tty_at
 
 
