@@ -2,7 +2,7 @@
 
 The bit time is the T2 count in CNTH30/CNTL30 that BAUD measures at reset from the
 first start bit; every TTY routine adds its own loop to it. The figures below are
-measured on our ROM (tests/test_teletype.py), whose routines reproduce the genuine
+measured on our ROM (tests/test_tty_timing.py), whose routines reproduce the genuine
 timing as B6 gives it (the measurement and its quirk, output bits about count + 70,
 input read right up to 2400 baud at the nominal rate):
 
