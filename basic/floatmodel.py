@@ -52,8 +52,6 @@ class Fac:
         """The 40-bit long mantissa M*256 + X."""
         return (self.m << 8) | self.ext
 
-    @property
-
     def __repr__(self) -> str:
         return f"Fac({self.e:02X} {self.m:08X} x={self.ext:02X} {'-' if self.sign else '+'})"
 

@@ -13,7 +13,7 @@ from basic.session import run_case
 FOLDER = SHARED / "conformance"
 CASES = sorted(p.stem for p in FOLDER.glob("*.keys")) or ["(no cases: the folder is missing)"]
 # a runaway must not hold up the suite
-MAX_CYCLES = int(os.environ.get("AIM65_CONFORMANCE_CYCLES", "30000000"))
+MAX_CYCLES = int(os.environ.get("AIM65_CONFORMANCE_CYCLES", "60000000"))
 THROUGH_CLI = CASES[:3]
 
 

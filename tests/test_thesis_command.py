@@ -27,7 +27,9 @@ def test_parse_pose_and_collapse():
 
 def test_printed_program_pose_table(tmp_path):
     report = tmp_path / "r.json"
-    proc = thesis("--pose", "0,0,20,0,0,0", "--pps", "2000", "--report", str(report))
+    # The printer off: with it on (as at power-up) each WAIT line takes the head's time
+    # and the legs arrive within one or two lines.
+    proc = thesis("--pose", "0,0,20,0,0,0", "--pps", "2000", "--no-printer", "--report", str(report))
     assert proc.returncode == 0, proc.stderr
     out = proc.stdout
     assert "PLATFORM COORDINATE SYSTEM?? 0,0,20,0,0,0" in out
@@ -45,7 +47,7 @@ def test_printed_program_pose_table(tmp_path):
 def test_corrected_program_and_keys_transcript(tmp_path):
     keys = tmp_path / "k.txt"
     keys.write_text("0,0,20,0,0,0\n1,2\n3,4,5,6\nX,1,1,1,1,1\n")
-    proc = thesis("--program", "corrected", "--keys", str(keys), "--pps", "2000")
+    proc = thesis("--program", "corrected", "--keys", str(keys), "--pps", "2000", "--no-printer")
     assert proc.returncode == 0, proc.stderr
     out = proc.stdout
     assert out.startswith("\nMEMORY SIZE? \nWIDTH? \n")
