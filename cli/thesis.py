@@ -4,11 +4,14 @@
     aim65 thesis --pose 0,0,20,0,0,0     script it (repeatable)
     aim65 thesis --program corrected     the corrected listing
     aim65 thesis --keys FILE             exact transcript of FILE typed after RUN
+    aim65 thesis --png FILE --animate FILE.gif   the platform, still and moving
 
-After each pose: the leg table (register, counter, length, the reference IK
-length and the difference) and the pose the legs really produce. The WAIT lines
-of the polling loop are collapsed on screen; `--keys` and `--report` keep the
-exact transcript.
+After each reply the program has read: the leg table (register, counter,
+length, the reference IK length and the difference), the pose the legs really
+produce with its error, and for the printed listing why it is not the pose
+commanded. The WAIT lines of the polling loop are collapsed on screen;
+`--keys` and `--report` keep the exact transcript. `--max-cycles` counts from
+power-up, as for `basic` and `monitor`.
 """
 from __future__ import annotations
 
@@ -16,8 +19,12 @@ import argparse
 import shutil
 import sys
 
-from cli.options import UsageError, add_machine_arguments, build_machine
+from cli.options import UsageError, add_machine_arguments, build_machine, check_output_path
 from cli.session import read_keys
+
+PRINTED_NOTICE = ("note: this is Appendix A as printed, with its known defects (listed in {defects}):\n"
+                  "      leg 5 is never loaded and the lengths are off. --program corrected runs the "
+                  "corrected listing.\n")
 
 
 def _pose(text: str):
@@ -36,21 +43,44 @@ def register(subparsers) -> None:
                    help="the listing as printed (default) or the corrected one")
     p.add_argument("--pose", type=_pose, action="append", metavar="X0,Y0,Z0,A,B,G",
                    help="a pose to type at the prompt (inches, degrees); repeatable")
-    p.add_argument("--png", metavar="FILE", help="draw the platform at the commanded and reached pose")
+    p.add_argument("--png", metavar="FILE",
+                   help="draw each pose: base, platform and named legs, commanded and reached, leg lengths")
+    p.add_argument("--animate", metavar="FILE.gif",
+                   help="the platform moving as the boards drive the legs (.gif; .mp4 with imageio-ffmpeg)")
     p.set_defaults(run=run)
+
+
+# -- what the person sees ----------------------------------------------------------
+
+def _write_output(text: str, out) -> None:
+    from thesis.session import WAIT_NOTE, collapse_repeats
+    if text:
+        out.write(collapse_repeats(text, {"WAIT": WAIT_NOTE}).rstrip("\n") + "\n")
+
+
+def _show_outcome(outcome, out) -> None:
+    """The leg table, the pose reached and its error, and why it is not the commanded pose."""
+    out.write(outcome.table() + "\n")
+    reasons = outcome.why_not_reached()
+    if reasons:
+        label = "why (listing as printed): " if outcome.listing == "printed" else "why: "
+        out.write(label + reasons[0] + "\n")
+        for reason in reasons[1:]:
+            out.write(" " * len(label) + reason + "\n")
+    out.write("\n")
+    out.flush()
 
 
 def _show(outcome, prompt: str, out) -> None:
     """The prompt with the typed pose, what the program printed (WAIT collapsed), the leg table."""
-    from thesis.session import PROMPT, collapse_repeats
+    from thesis.session import PROMPT
     if outcome.restarted:
         out.write("(the program had stopped: RUN typed again)\n")
     lines = outcome.output.split("\n")
     if lines and lines[-1].startswith(PROMPT):
         lines = lines[:-1]                      # the next prompt is shown with the next pose
-    out.write(collapse_repeats(prompt + "\n".join(lines)).rstrip("\n") + "\n")
-    out.write(outcome.table() + "\n\n")
-    out.flush()
+    _write_output(prompt + "\n".join(lines), out)
+    _show_outcome(outcome, out)
 
 
 def _live(machine, robot, out) -> None:
@@ -60,100 +90,204 @@ def _live(machine, robot, out) -> None:
     out.flush()
 
 
+def _end_live(out) -> None:
+    out.write("\r\x1b[K")
+    out.flush()
+
+
 def _prompt(machine) -> str:
     return machine.transcript.rsplit("\n", 1)[-1]
 
 
+def _limit_notice(args, where: str) -> None:
+    print(f"aim65: stopped by --max-cycles {args.max_cycles} (cycles from power-up) {where}", file=sys.stderr)
+
+
+def _check_outputs(args) -> None:
+    """Every output file this run writes can be written, and the pictures can be drawn: before the run."""
+    check_output_path(args.png, "--png")
+    check_output_path(args.animate, "--animate")
+    if args.png or args.animate:
+        from thesis.picture import MissingMatplotlib, require_matplotlib
+        try:
+            require_matplotlib("--png" if args.png else "--animate")
+        except MissingMatplotlib as exc:
+            raise UsageError(str(exc)) from None
+    if args.animate:
+        from thesis.animation import AnimationError, check_format
+        try:
+            check_format(args.animate)
+        except AnimationError as exc:
+            raise UsageError(f"--animate {args.animate}: {exc}") from None
+
+
+# -- the run -------------------------------------------------------------------
+
 def run(args) -> int:
     from peripherals.kinematics import PoseError, parse_pose
-    from thesis.session import PROMPT, ThesisRun
+    from thesis.session import DEFECTS_FILE, ThesisRun
 
     if getattr(args, "no_robot", False):
         raise UsageError("aim65 thesis needs the robot (drop --no-robot)")
     if args.load if hasattr(args, "load") else False:
         raise UsageError("aim65 thesis loads its own program")
+    _check_outputs(args)
     keys = read_keys(args.keys) if args.keys is not None else None
+    poses = args.pose
+    if keys is None and poses is None and not sys.stdin.isatty():
+        poses = []
+        for line in sys.stdin.read().splitlines():
+            if line.strip():
+                try:
+                    poses.append(parse_pose(line))
+                except PoseError as exc:
+                    raise UsageError(str(exc)) from None
     machine = build_machine(args)
-    robot = machine.peripherals["robot"]
     out = sys.stdout
-    outcomes = []
+    notice = PRINTED_NOTICE.format(defects=DEFECTS_FILE) if args.program == "printed" else ""
+    outcomes: list = []
     status = 0
+    sample_cycles = 0
+    if args.animate:
+        from thesis.animation import sample_period
+        sample_cycles = sample_period(args.pps)
     try:
-        session = ThesisRun(args.program, machine=machine)
+        session = ThesisRun(args.program, machine=machine, cycle_limit=args.max_cycles)
         first = session.start()
         if keys is not None:
-            machine.type(keys)
-            reason = machine.run(args.max_cycles)
+            if notice:
+                sys.stderr.write(notice)
+            if not session.limit_hit:
+                machine.type(keys)
+                reason = session._run(None)
             sys.stdout.buffer.write(machine.transcript.encode("latin-1"))
-            status = 0 if reason == "keywait" else 1
+            if session.limit_hit:
+                _limit_notice(args, "while the program ran")
+            status = 0 if not session.limit_hit and reason == "keywait" else 1
+        elif session.limit_hit:
+            _limit_notice(args, "before the program reached its first prompt (booting takes about "
+                                f"{machine.cycles / 1e6:.1f} M cycles): nothing was typed")
+            status = 1
+        elif poses is not None:
+            status = _scripted(args, session, poses, first, notice, outcomes, sample_cycles, out)
         else:
-            limit = args.max_cycles or None
-            poses = args.pose
-            if poses is None and not sys.stdin.isatty():
-                poses = []
-                for line in sys.stdin.read().splitlines():
-                    if line.strip():
-                        try:
-                            poses.append(parse_pose(line))
-                        except PoseError as exc:
-                            print(f"aim65: {exc}", file=sys.stderr)
-                            return 2
-            if poses is not None:
-                out.write(first.lstrip("\n").rsplit("\n", 1)[0] + "\n")
-                for pose in poses:
-                    prompt = _prompt(machine) if session.running else ""
-                    outcome = session.pose(pose, **({"max_cycles": limit} if limit else {}))
-                    outcomes.append(outcome)
-                    _show(outcome, prompt, out)
-                    if outcome.message.startswith("(still running"):
-                        status = 1
-            else:
-                out.write(first.lstrip("\n"))
-                while True:
-                    tail = machine.transcript.rsplit("\n", 1)[-1]
-                    try:
-                        line = input("" if tail.startswith(PROMPT) else tail)
-                    except (EOFError, KeyboardInterrupt):
-                        out.write("\n")
-                        break
-                    if not session.running:
-                        text, _ = session.type_line(line)
-                        out.write(text.split("\n", 1)[-1])
-                        session.running = session.at_prompt()
-                        continue
-                    try:
-                        pose = parse_pose(line)
-                    except PoseError:
-                        text, _ = session.type_line(line)   # let BASIC answer (?REDO FROM START, ??)
-                        out.write(text.split("\n", 1)[-1])
-                        session.running = session.at_prompt()
-                        continue
-                    outcome = session.pose(pose, progress=lambda m: _live(m, robot, out))
-                    out.write("\r\x1b[K")
-                    outcomes.append(outcome)
-                    outcome.output = outcome.output.split("\n", 1)[-1]   # the terminal echoed the line
-                    _show(outcome, "", out)
-                    out.write(_prompt(machine))
-        if args.png and outcomes:
-            from thesis.picture import MissingMatplotlib, draw_outcomes
-            try:
-                draw_outcomes(outcomes, args.png)
-            except MissingMatplotlib as exc:
-                raise UsageError(str(exc)) from None
-        if args.report:
-            import json
-
-            from aim65.report import _plain, machine_report
-            report = machine_report(machine)
-            report["program"] = args.program
-            report["transcript"] = machine.transcript
-            report["poses"] = [{"pose": o.pose, "message": o.message, "registers": o.report["registers"],
-                                "counters": o.report["counters"], "lengths_in": o.report["lengths_in"],
-                                "reference_in": o.reference_in, "reference_counts": o.reference_counts,
-                                "reached": o.reached, "cycles": o.cycles} for o in outcomes]
-            with open(args.report, "w", encoding="utf-8") as f:
-                json.dump(report, f, indent=2, default=_plain)
-                f.write("\n")
+            status = _interactive(args, session, first, notice, outcomes, sample_cycles, out)
+        _write_files(args, machine, outcomes)
     finally:
         machine.close()
     return status
+
+
+def _scripted(args, session, poses, first, notice, outcomes, sample_cycles, out) -> int:
+    """--pose (or poses on stdin): each pose typed whole at the prompt."""
+    machine, robot = session.machine, session.robot
+    live = (lambda m: _live(m, robot, out)) if out.isatty() else None
+    out.write(notice + first.lstrip("\n").rsplit("\n", 1)[0] + "\n")
+    status = 0
+    for pose in poses:
+        prompt = _prompt(machine) if session.running else ""
+        try:
+            outcome = session.pose(pose, progress=live, sample_cycles=sample_cycles)
+        except KeyboardInterrupt:
+            if live:
+                _end_live(out)
+            outcome = session.interrupt()
+            if outcome is not None:
+                outcomes.append(outcome)
+                _show(outcome, prompt, out)
+            out.write("(interrupted)\n")
+            return 130
+        if live:
+            _end_live(out)
+        if outcome.stopped == "max-cycles":
+            _write_output(prompt + outcome.output, out)
+            _limit_notice(args, f"while the program handled the pose {_pose_text(pose)}: the legs had "
+                                "not finished (--report has where they are)")
+            outcomes.append(outcome)
+            return 1
+        outcomes.append(outcome)
+        _show(outcome, prompt, out)
+        if outcome.stopped:
+            status = 1
+    return status
+
+
+def _pose_text(pose) -> str:
+    return ",".join(f"{v:g}" for v in pose)
+
+
+def _interactive(args, session, first, notice, outcomes, sample_cycles, out) -> int:
+    """A person at the keyboard: every line goes to the machine; after each reply the program
+    has read whole (one line, or several at BASIC's ??), the same table."""
+    from thesis.session import PROMPT
+    machine, robot = session.machine, session.robot
+    out.write(notice)
+    text = first.lstrip("\n")
+    _write_output(text.rsplit("\n", 1)[0] if "\n" in text else "", out)
+    while True:
+        try:
+            line = input(_prompt(machine))
+        except (EOFError, KeyboardInterrupt):
+            out.write("\n")
+            return 0
+        before = len(machine.transcript)
+        outcome = None
+        interrupted = False
+        try:
+            if session.running:
+                outcome = session.reply(line, progress=lambda m: _live(m, robot, out),
+                                        sample_cycles=sample_cycles)
+            else:                       # the program has stopped: the line goes to BASIC
+                session.type_line(line, progress=lambda m: _live(m, robot, out))
+                session.running = session.at_input()
+        except KeyboardInterrupt:
+            interrupted = True
+            outcome = session.interrupt()
+        _end_live(out)
+        text = machine.transcript[before:]
+        body = text.split("\n", 1)[1] if "\n" in text else ""    # the terminal echoed the line typed
+        if not interrupted:
+            body = body.rsplit("\n", 1)[0] if "\n" in body else ""  # the prompt: shown by input()
+        _write_output(body, out)
+        if outcome is not None:
+            outcomes.append(outcome)
+            if outcome.stopped == "max-cycles":
+                _limit_notice(args, "while the legs moved (--report has where they are)")
+                return 1
+            _show_outcome(outcome, out)
+        if interrupted:
+            out.write("(interrupted)\n")
+            return 130
+        if session.limit_hit:
+            _limit_notice(args, "while the program ran")
+            return 1
+        if not session.running and _prompt(machine).startswith(PROMPT):
+            session.running = True
+
+
+def _write_files(args, machine, outcomes) -> None:
+    if args.png and outcomes:
+        from thesis.picture import draw_outcomes
+        draw_outcomes(outcomes, args.png)
+    if args.animate and outcomes:
+        from thesis.animation import animate
+        animate(outcomes, args.animate)
+    if args.report:
+        import json
+
+        from aim65.report import _plain, machine_report
+        report = machine_report(machine)
+        report["program"] = args.program
+        report["transcript"] = machine.transcript
+        report["poses"] = []
+        for o in outcomes:
+            reached = o.reached_pose
+            report["poses"].append({
+                "pose": o.pose, "message": o.message, "registers": o.report["registers"],
+                "counters": o.report["counters"], "lengths_in": o.report["lengths_in"],
+                "reference_in": o.reference_in, "reference_counts": o.reference_counts,
+                "reached": o.reached, "reached_form": reached.to_dict() if reached else None,
+                "why_not_reached": o.why_not_reached(), "stopped": o.stopped, "cycles": o.cycles})
+        with open(args.report, "w", encoding="utf-8") as f:
+            json.dump(report, f, indent=2, default=_plain)
+            f.write("\n")
