@@ -128,6 +128,8 @@ def add_machine_arguments(parser: argparse.ArgumentParser, robot: bool = True) -
     parser.add_argument("--report", metavar="FILE.json", help="write the machine's end state as JSON")
     parser.add_argument("--printer", metavar="FILE",
                         help="write the printer's paper tape to FILE as it is printed")
+    parser.add_argument("--printer-png", metavar="FILE.png",
+                        help="at the end, draw the printer's 20-column thermal tape as it was printed (its dots)")
     parser.add_argument("--step", action="store_true", help="the RUN/STEP switch on STEP at power-up")
     parser.add_argument("--tty", action="store_true", help="the KB/TTY switch on TTY")
     parser.add_argument("--engine", choices=ENGINES, default="translate",
@@ -222,6 +224,7 @@ def machine_config(args, with_robot: bool = True) -> MachineConfig:
         raise UsageError(str(exc)) from None
     check_output_path(getattr(args, "report", None), "--report")
     check_output_path(getattr(args, "printer", None), "--printer")
+    check_output_path(getattr(args, "printer_png", None), "--printer-png")
     return config
 
 
@@ -241,4 +244,16 @@ def build_machine(args, with_robot: bool = True):
             paper.write(text.rstrip() + "\n")
             paper.flush()
         machine.printer.add_line_listener(log)
+    if getattr(args, "printer_png", None):
+        _draw_tape_at_close(machine, args.printer_png)
     return machine
+
+
+def _draw_tape_at_close(machine, path: str) -> None:
+    """--printer-png: the tape is drawn when the run ends (machine.close(), also after Ctrl-C)."""
+    close = machine.close
+
+    def close_and_draw() -> None:
+        close()
+        machine.printer.png(path)
+    machine.close = close_and_draw

@@ -180,6 +180,17 @@ def section(plane: str = "x=0", h=None, v=None, angles_deg=ANGLES_DEG,
     return Section(axis, value, h_axis, v_axis, hs, vs, ok, tuple(angles_deg), (low, high))
 
 
+PANEL_SIZE_IN = (6.4, 3.9)       # one section; the title is above all panels, on two lines
+PNG_DPI = 110
+
+
+def png_title(sections: list[Section]) -> str:
+    limits = sections[0].limits_in
+    return ("Stewart platform range of motion (Chapter VI): '+' = feasible origin (X0, Y0, Z0)\n"
+            "each Euler angle from " + ", ".join(f"{a:g}" for a in sections[0].angles_deg)
+            + f" deg, every leg within {limits[0]:g}..{limits[1]:g} in")
+
+
 def draw_png(sections: list[Section], path: str) -> None:
     """Draw the sections with '+' markers, one panel each (needs matplotlib)."""
     import matplotlib
@@ -188,12 +199,14 @@ def draw_png(sections: list[Section], path: str) -> None:
 
     columns = min(3, len(sections))
     rows = math.ceil(len(sections) / columns)
-    fig, axes = plt.subplots(rows, columns, figsize=(5 * columns, 4.2 * rows), squeeze=False)
+    width, height = PANEL_SIZE_IN
+    fig, axes = plt.subplots(rows, columns, figsize=(width * columns, height * rows + 0.6), squeeze=False,
+                             layout="constrained")
     for ax in axes.flat[len(sections):]:
         ax.set_visible(False)
     for ax, sec in zip(axes.flat, sections):
         vv, hh = np.nonzero(sec.feasible)
-        ax.plot(sec.h[hh], sec.v[vv], "+", markersize=3, color="black")
+        ax.plot(sec.h[hh], sec.v[vv], "+", markersize=4, markeredgewidth=0.7, color="black")
         ax.set_xlim(sec.h[0] - 1, sec.h[-1] + 1)
         ax.set_ylim(sec.v[0] - 1, sec.v[-1] + 1)
         ax.set_xlabel(f"{sec.h_axis.upper()} (in)")
@@ -203,8 +216,6 @@ def draw_png(sections: list[Section], path: str) -> None:
         ax.set_title(title)
         ax.set_aspect("equal")
         ax.grid(True, linewidth=0.3)
-    fig.suptitle("Stewart platform range of motion, angles "
-                 + ", ".join(f"{a:g}" for a in sections[0].angles_deg) + " degrees")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.suptitle(png_title(sections), fontsize=10 if columns == 1 else 12)
+    fig.savefig(path, dpi=PNG_DPI)
     plt.close(fig)
