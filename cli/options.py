@@ -129,7 +129,7 @@ def add_machine_arguments(parser: argparse.ArgumentParser, robot: bool = True) -
     parser.add_argument("--printer", metavar="FILE",
                         help="write the printer's paper tape to FILE as it is printed")
     parser.add_argument("--printer-png", metavar="FILE.png",
-                        help="at the end, draw the printer's 20-column thermal tape as it was printed (its dots)")
+                        help="at the end, draw the printer's 20-column thermal tape as printed (its dots)")
     parser.add_argument("--step", action="store_true", help="the RUN/STEP switch on STEP at power-up")
     parser.add_argument("--tty", action="store_true", help="the KB/TTY switch on TTY")
     parser.add_argument("--no-printer", action="store_true",

@@ -23,16 +23,17 @@ def test_parse_pose_and_collapse():
     with pytest.raises(PoseError):
         parse_pose("1,2,3,4,5,x")
     assert collapse_repeats("A\nWAIT\nWAIT\nWAIT\nB") == "A\nWAIT   (x3)\nB"
+    assert collapse_repeats("WAIT\nWAIT", {"WAIT": "why"}) == "WAIT   (x2: why)"
 
 
 def test_printed_program_pose_table(tmp_path):
     report = tmp_path / "r.json"
-    proc = thesis("--pose", "0,0,20,0,0,0", "--pps", "2000", "--report", str(report))
+    proc = thesis("--pose", "0,0,20,0,0,0", "--pps", "400", "--report", str(report))
     assert proc.returncode == 0, proc.stderr
     out = proc.stdout
     assert "PLATFORM COORDINATE SYSTEM?? 0,0,20,0,0,0" in out
     assert "MOVEMENT COMPLETE" in out
-    assert "WAIT   (x" in out                      # the polling loop, collapsed
+    assert "WAIT   (x2: " in out                   # the polling loop, collapsed and explained
     table = [line.split() for line in out.splitlines() if line[:3] in (" 0 ", " 1 ", " 5 ")]
     assert table[0][2] == "221" and table[2][2] == "0"
     assert "pose reached" in out
@@ -45,7 +46,7 @@ def test_printed_program_pose_table(tmp_path):
 def test_corrected_program_and_keys_transcript(tmp_path):
     keys = tmp_path / "k.txt"
     keys.write_text("0,0,20,0,0,0\n1,2\n3,4,5,6\nX,1,1,1,1,1\n")
-    proc = thesis("--program", "corrected", "--keys", str(keys), "--pps", "2000")
+    proc = thesis("--program", "corrected", "--keys", str(keys), "--pps", "400")
     assert proc.returncode == 0, proc.stderr
     out = proc.stdout
     assert out.startswith("\nMEMORY SIZE? \nWIDTH? \n")
@@ -67,3 +68,5 @@ def test_png_picture(tmp_path):
     proc = thesis("--pose", "0,0,20,0,0,0", "--pps", "2000", "--png", str(png))
     assert proc.returncode == 0, proc.stderr
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert (int.from_bytes(png.read_bytes()[16:20], "big"), int.from_bytes(png.read_bytes()[20:24], "big")) \
+        == (1200, 595)                             # one pose: the 3-D view and the leg bars

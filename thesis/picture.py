@@ -139,7 +139,7 @@ class Scene:
                                    solid_capstyle="round")[0] for _ in range(6)]
         self.fill = Poly3DCollection([ring[:-1]], facecolor=REACHED, alpha=0.25, edgecolor="none")
         ax.add_collection3d(self.fill)
-        (self.ring,) = ax.plot([], [], [], color=REACHED, linewidth=2)
+        (self.ring,) = ax.plot([], [], [], color=REACHED, linewidth=2.6)
         self.legs = [ax.plot([], [], [], color=LEG_COLOURS[k], linewidth=2.4)[0] for k in range(6)]
         self.crosses = [ax.plot([], [], [], marker="x", markersize=9, markeredgewidth=2.2, linestyle="none",
                                 color=LEG_COLOURS[k])[0] for k in range(6)]
@@ -243,7 +243,7 @@ def _legend(fig, reached_any: bool, unreached_any: bool) -> None:
     handles = [Line2D([], [], color=BASE, linewidth=2.2, label="base, joints A-F"),
                Line2D([], [], color=GHOST, linewidth=7, alpha=0.7, label="commanded pose (ghost)")]
     if reached_any:
-        handles.append(Line2D([], [], color=REACHED, linewidth=2, label="reached: platform, joints a-f"))
+        handles.append(Line2D([], [], color=REACHED, linewidth=2.6, label="reached: platform, joints a-f"))
     if unreached_any:
         handles.append(Line2D([], [], color="black", marker="x", linestyle="none",
                               label="leg end (no pose has these lengths)"))

@@ -29,6 +29,7 @@ PROMPT = "PLATFORM COORDINATE SYSTEM?"
 CONTINUE_PROMPT = "?? "              # BASIC's INPUT asks for the values still missing
 REDO = "?REDO FROM START"
 POSE_VARIABLES = ("X0", "Y0", "Z0", "A1", "A2", "A3")    # line 20's INPUT
+INPUT_LINE = 20
 NEUTRAL_POSE = (0.0, 0.0, 20.0, 0.0, 0.0, 0.0)
 PROGRESS_CYCLES = 250_000          # a quarter of a second of emulated time
 START_CYCLES = 50_000_000          # boot, the cold-start dialogue, RUN up to the first prompt
@@ -245,12 +246,15 @@ class ThesisRun:
         return outcome
 
     def interrupt(self) -> PoseOutcome | None:
-        """The reply being run was interrupted (Ctrl-C): its outcome as things stand, or None."""
+        """The reply being run was interrupted (Ctrl-C): its outcome as things stand, or None
+        (no reply, or the program was still reading it at line 20)."""
+        from basic.debugview import BasicView
+
         reply, self._reply = self._reply, None
         self.running = False
-        if reply is None:
-            return None
         m = self.machine
+        if reply is None or BasicView(m.peek).line_number() in (INPUT_LINE, None):
+            return None
         outcome = self.outcome(self.read_pose(), m.transcript[reply["before"]:], "interrupted",
                                m.cycles - reply["start"])
         outcome.registers_before = reply["registers"]
