@@ -71,21 +71,19 @@ def _show_outcome(outcome, out) -> None:
     out.flush()
 
 
-def _show(outcome, prompt: str, out) -> None:
-    """The prompt with the typed pose, what the program printed (WAIT collapsed), the leg table."""
+def _show(outcome, out) -> None:
+    """What the program printed after the typed pose (WAIT collapsed), the leg table."""
     from thesis.session import PROMPT
-    if outcome.restarted:
-        out.write("(the program had stopped: RUN typed again)\n")
-    lines = outcome.output.split("\n")
+    lines = outcome.output.split("\n")[1:]      # the typed line is already on the screen
     if lines and lines[-1].startswith(PROMPT):
         lines = lines[:-1]                      # the next prompt is shown with the next pose
-    _write_output(prompt + "\n".join(lines), out)
+    _write_output("\n".join(lines), out)
     _show_outcome(outcome, out)
 
 
 def _live(machine, robot, out) -> None:
     """One overwritten line while the legs move: the AIM's display and the legs."""
-    width = shutil.get_terminal_size((100, 24)).columns - 1
+    width = shutil.get_terminal_size((100, 24)).columns - 3     # room for a ^C echo: no wrap
     out.write("\r\x1b[K" + f"[{machine.display.text.rstrip():<20}] {robot.status_line()}"[:width])
     out.flush()
 
@@ -185,7 +183,15 @@ def _scripted(args, session, poses, first, notice, outcomes, sample_cycles, out)
     out.write(notice + first.lstrip("\n").rsplit("\n", 1)[0] + "\n")
     status = 0
     for pose in poses:
-        prompt = _prompt(machine) if session.running else ""
+        if not session.running:
+            text = session.restart()
+            out.write("(the program had stopped: RUN typed again)\n")
+            _write_output(text.rsplit("\n", 1)[0], out)
+            if not session.running:
+                _limit_notice(args, "while the program started again")
+                return 1
+        out.write(_prompt(machine) + basic_line(pose) + "\n")
+        out.flush()
         try:
             outcome = session.pose(pose, progress=live, sample_cycles=sample_cycles)
         except KeyboardInterrupt:
@@ -194,22 +200,27 @@ def _scripted(args, session, poses, first, notice, outcomes, sample_cycles, out)
             outcome = session.interrupt()
             if outcome is not None:
                 outcomes.append(outcome)
-                _show(outcome, prompt, out)
+                _show(outcome, out)
             out.write("(interrupted)\n")
             return 130
         if live:
             _end_live(out)
         if outcome.stopped == "max-cycles":
-            _write_output(prompt + outcome.output, out)
+            _write_output("\n".join(outcome.output.split("\n")[1:]), out)
             _limit_notice(args, f"while the program handled the pose {_pose_text(pose)}: the legs had "
                                 "not finished (--report has where they are)")
             outcomes.append(outcome)
             return 1
         outcomes.append(outcome)
-        _show(outcome, prompt, out)
+        _show(outcome, out)
         if outcome.stopped:
             status = 1
     return status
+
+
+def basic_line(pose) -> str:
+    from thesis.session import basic_number
+    return ",".join(basic_number(v) for v in pose)
 
 
 def _pose_text(pose) -> str:

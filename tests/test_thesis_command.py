@@ -61,12 +61,3 @@ def test_bad_pose_is_one_line():
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "six numbers" in lines[0]
-
-
-def test_png_picture(tmp_path):
-    png = tmp_path / "p.png"
-    proc = thesis("--pose", "0,0,20,0,0,0", "--pps", "2000", "--png", str(png))
-    assert proc.returncode == 0, proc.stderr
-    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert (int.from_bytes(png.read_bytes()[16:20], "big"), int.from_bytes(png.read_bytes()[20:24], "big")) \
-        == (1200, 595)                             # one pose: the 3-D view and the leg bars

@@ -26,9 +26,7 @@ def reasons(outcome) -> list[str]:
         out.append("the run was stopped while the legs moved")
     message = outcome.message
     if listing_model.MESSAGE_INFEASIBLE in message:
-        bad = [k for k in range(6) if not MIN_LENGTH_IN <= reference[k] <= MAX_LENGTH_IN]
-        names = ", ".join(f"{kinematics.LEG_NAMES[k]} {reference[k]:.2f} in" for k in bad)
-        out.append(f"infeasible: {names or 'a leg'} outside {MIN_LENGTH_IN:g}..{MAX_LENGTH_IN:g} in")
+        out.append(_infeasible(outcome))
     elif listing_model.MESSAGE_FC in message:
         out.append("?FC ERROR IN 520: N = 256 or 320 sent to PA (defect 4)")
     if outcome.listing == "printed":
@@ -38,6 +36,21 @@ def reasons(outcome) -> list[str]:
         off = lengths[worst] - reference[worst]
         out.append(f"leg {worst} ({kinematics.LEG_NAMES[worst]}) is {off:+.2f} in off its reference length")
     return out
+
+
+def _infeasible(outcome) -> str:
+    """Which leg the program found out of range (as it computed it), and what it had loaded before."""
+    before = outcome.registers_before if outcome.registers_before is not None else [0] * 6
+    model = listing_model.run_listing(tuple(outcome.pose), outcome.listing, before)
+    k = len(model.counts) - 1
+    length = model.counts[k] / 32
+    text = (f"infeasible: leg {k} ({kinematics.LEG_NAMES[k]}) would be {length:.2f} in, "
+            f"outside {MIN_LENGTH_IN:g}..{MAX_LENGTH_IN:g} in")
+    loaded = [j for j, _ in model.loads]
+    if loaded:
+        names = ", ".join(kinematics.LEG_NAMES[j] for j in loaded)
+        return text + f"; {names} loaded before it, and moved (defect 6)"
+    return text + "; nothing loaded, the legs stay"
 
 
 def _printed_defects(outcome) -> list[str]:

@@ -95,11 +95,22 @@ def _label_points(points: np.ndarray, radial: float, apart: float) -> np.ndarray
     return out
 
 
-def setup_axes(ax, ticks: bool = True) -> None:
-    ax.set_xlim(-10, 10)
-    ax.set_ylim(-10, 10)
-    ax.set_zlim(0, 25)
-    ax.set_box_aspect((20, 20, 25), zoom=1.12)
+VIEW_BOX = ((-10.0, 10.0), (-10.0, 10.0), (0.0, 25.0))    # X, Y, Z in inches: the legs' reach
+
+
+def view_box(points) -> list[tuple[float, float]]:
+    """VIEW_BOX widened (with a margin) to hold `points`, e.g. a commanded pose out of reach."""
+    points = np.asarray(points, float).reshape(-1, 3)
+    return [(min(lo, float(points[:, i].min()) - 1.0), max(hi, float(points[:, i].max()) + 1.0))
+            for i, (lo, hi) in enumerate(VIEW_BOX)]
+
+
+def setup_axes(ax, ticks: bool = True, box=VIEW_BOX) -> None:
+    (x0, x1), (y0, y1), (z0, z1) = box
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    ax.set_zlim(z0, z1)
+    ax.set_box_aspect((x1 - x0, y1 - y0, z1 - z0), zoom=1.12)
     ax.view_init(elev=16, azim=-70)
     if ticks:
         ax.set_xticks([-8, -4, 0, 4, 8])
@@ -122,7 +133,7 @@ class Scene:
         from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
         self.ax = ax
-        setup_axes(ax, ticks)
+        setup_axes(ax, ticks, view_box(kinematics.platform_points(np.asarray(commanded, float))))
         base = kinematics.BASE_JOINTS
         self.base = base
         if not ticks:                   # a floor to stand on instead of the axes' panes
@@ -212,15 +223,23 @@ def draw_bars(ax, lengths, reference, title: str = "leg lengths (in)", legend: b
     ax.barh(ks, lengths - MIN_LENGTH_IN + 0.05, left=MIN_LENGTH_IN - 0.05, color=LEG_COLOURS, height=0.6,
             zorder=2)
     marks = None
+    high = MAX_LENGTH_IN + 2.6          # room for the values, and for a reference beyond the range
     if reference is not None:
-        marks = ax.scatter(reference, ks, marker="|", s=500, color="black", linewidths=2.5, zorder=3,
+        reference = np.asarray(reference, float)
+        shown = np.clip(reference, MIN_LENGTH_IN - 0.5, high - 0.15)
+        marks = ax.scatter(shown, ks, marker="|", s=500, color="black", linewidths=2.5, zorder=3,
                            label="reference length (commanded pose)")
+        for k in np.nonzero(shown != reference)[0]:        # out of the legs' range: its value at the edge
+            beyond = reference[k] > shown[k]
+            ax.annotate(f"{reference[k]:.2f} >" if beyond else f"< {reference[k]:.2f}",
+                        (shown[k], k), xytext=(0, 12), textcoords="offset points", fontsize=7,
+                        ha="right" if beyond else "left")
     for k in ks:
-        ax.text(MAX_LENGTH_IN + 0.2, k, f"{lengths[k]:.3f}", va="center", fontsize=8,
+        ax.text(MAX_LENGTH_IN + 0.15, k, f"{lengths[k]:.3f}", va="center", fontsize=8,
                 color=LEG_COLOURS[k])
     ax.set_yticks(ks, [f"{k} {name}" for k, name in enumerate(kinematics.LEG_NAMES)], fontsize=9)
     ax.invert_yaxis()
-    ax.set_xlim(MIN_LENGTH_IN - 0.5, MAX_LENGTH_IN + 1.6)
+    ax.set_xlim(MIN_LENGTH_IN - 0.5, high)
     ax.set_xticks([15.5, 17.5, 19.5, 21.5, 23.5, 25.5])
     ax.tick_params(axis="x", labelsize=8)
     ax.set_title(title, fontsize=10)

@@ -183,6 +183,10 @@ class ThesisRun:
         load_program(m, self.source)
         return self._run_program(max_cycles)
 
+    def restart(self) -> str:
+        """The program had stopped: type RUN (what was printed up to its prompt)."""
+        return self._run_program(START_CYCLES)
+
     def _run_program(self, max_cycles: int) -> str:
         m = self.machine
         before = len(m.transcript)
@@ -271,8 +275,7 @@ class ThesisRun:
             outcome = self.outcome(tuple(pose), "", "limit" if self.limit_hit else "keywait", 0)
             outcome.restarted = restarted
             return outcome
-        line = ",".join(basic_number(v) for v in pose)
-        outcome = self.reply(line, max_cycles, progress, sample_cycles)
+        outcome = self.reply(",".join(basic_number(v) for v in pose), max_cycles, progress, sample_cycles)
         if outcome is None:             # cannot happen for six numbers; keep the caller's pose
             outcome = self.outcome(tuple(pose), "", "keywait", 0)
         outcome.restarted = restarted
