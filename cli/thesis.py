@@ -130,6 +130,9 @@ def run(args) -> int:
     if args.load if hasattr(args, "load") else False:
         raise UsageError("aim65 thesis loads its own program")
     _check_outputs(args)
+    if args.keys is not None and (args.png or args.animate):
+        raise UsageError("--png and --animate draw the poses typed at the prompt (--pose, or interactively), "
+                         "not a --keys file")
     keys = read_keys(args.keys) if args.keys is not None else None
     poses = args.pose
     if keys is None and poses is None and not sys.stdin.isatty():
@@ -277,6 +280,8 @@ def _interactive(args, session, first, notice, outcomes, sample_cycles, out) -> 
 
 
 def _write_files(args, machine, outcomes) -> None:
+    if (args.png or args.animate) and not outcomes:
+        print("aim65: no pose was typed: nothing to draw", file=sys.stderr)
     if args.png and outcomes:
         from thesis.picture import draw_outcomes
         draw_outcomes(outcomes, args.png)

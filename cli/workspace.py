@@ -40,6 +40,11 @@ def run(args) -> int:
     except ValueError as error:
         return _fail(str(error))
     if args.png:
+        from cli.options import UsageError, check_output_path
+        try:
+            check_output_path(args.png, "--png")
+        except UsageError as error:
+            return _fail(str(error))
         try:
             import matplotlib  # noqa: F401
         except ImportError:

@@ -229,3 +229,18 @@ def test_basic_and_monitor_check_the_tape_picture_path_first(capsys, tmp_path):
         assert main([command, "--keys", "/dev/null", "--printer-png", str(path)]) == 2
         out, err = capsys.readouterr()
         assert out == "" and err == f"aim65: error: --printer-png {path}: the folder nowhere does not exist\n"
+
+
+def test_pictures_need_poses_not_a_keys_file(capsys, tmp_path):
+    keys = tmp_path / "k.txt"
+    keys.write_text("0,0,20,0,0,0\n")
+    code, out, err = thesis_cli(["--keys", str(keys), "--png", str(tmp_path / "p.png")], capsys)
+    assert code == 2 and out == "" and "not a --keys file" in err and err.count("\n") == 1
+
+
+def test_workspace_checks_its_picture_path_first(capsys, tmp_path):
+    from cli.main import main
+    path = tmp_path / "missing" / "x0.png"
+    assert main(["workspace", "--plane", "x=0", "--png", str(path)]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err == f"aim65 workspace: --png {path}: the folder missing does not exist\n"
