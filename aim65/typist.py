@@ -28,21 +28,21 @@ not wait.
 - At every key event the display is noted (`lines`, the transcript's third
   section). With no key left at a key wait the run stops ("keywait").
 
-`HumanTypist` types what a person types at a terminal, as a person does: each
-key is held for a human time and released for a human time, so any scanning
-routine sees it (BASIC's break check, a program reading the matrix). Keys go
-down in the order typed: at once when the firmware waits for a key (GETKY, or a
-program's GET), F1 (BASIC's break key) HUMAN_WAIT cycles after it was typed
-while a program runs, any other key after HUMAN_FALLBACK cycles if the firmware
-never waits (a program scanning the matrix itself). While the machine prints a
-line, keys wait for the firmware, as a typist at the real AIM waits for the
-printer.
+`HumanTypist` types what a person types at a terminal, as a person does: keys
+go down in the order typed, each when the firmware is next ready to look for a
+new key (DEBKEY, the 5 ms debounce before each scan of GETKY, of RCHEK and of a
+GET, after the last key's release has been seen), or when a program reads the
+matrix itself (code below the monitor ROM, such as BASIC's break check), as a
+person holds a key until the machine takes it; then it is held for a human time
+and released for a human time. So F1 typed while a BASIC program runs goes down
+at the program's next break check, however long a PRINT to the printer keeps it
+from looking, and keys typed ahead wait for the next key wait, in order.
 """
 from __future__ import annotations
 
 from collections import deque
 
-from aim65.firmware.entries import GETKY, MONITOR_ROM_START, RCHEK, ROONEK
+from aim65.firmware.entries import GETKY, MONITOR_ROM_START, DEBKEY, RCHEK, ROONEK
 from aim65.keynotation import Event, Key
 
 HOLD_LIMIT = 50_000          # 50 ms: a key nothing decodes comes up again
@@ -50,8 +50,6 @@ RESUME_HOLD_LIMIT = 5_000_000   # the key resuming a pause waits for the next lo
 BREAK_COLUMNS = 0x7F         # BASIC's break check drives PA7 low alone
 HUMAN_HOLD = 40_000          # a person holds a key 40 ms ...
 HUMAN_GAP = 30_000           # ... and leaves 30 ms before the next
-HUMAN_WAIT = 60_000          # F1 typed while a program runs goes down after 60 ms ...
-HUMAN_FALLBACK = 400_000     # ... another key after 400 ms if the firmware never waits for one
 
 
 def _return_address(machine) -> tuple[int, int]:
@@ -256,76 +254,45 @@ class HumanTypist(_Typist):
         self.stop_at_keywait = stop_at_keywait
         self.waiting = False
         self._free_at = 0                  # the next key may go down from this cycle on
-        self._head_since = 0               # the cycle the head of the queue became the next key
-        self._token = None
-        machine.add_fetch_hook(ROONEK, self._roonek_entry)
+        machine.add_fetch_hook(DEBKEY, self._look)
+        self.keyboard.before_scan.append(self._before_scan)
 
     def detach(self) -> None:
         super().detach()
-        self.machine.remove_fetch_hook(ROONEK, self._roonek_entry)
-        self.machine.scheduler.cancel(self._token)
+        self.machine.remove_fetch_hook(DEBKEY, self._look)
+        self.keyboard.before_scan.remove(self._before_scan)
 
     def add(self, items) -> None:
-        if not self.queue:
-            self._head_since = self.now
         self.queue.extend(item for item in items if isinstance(item, Key))
-        self._schedule_busy_press()
+
+    def clear(self) -> None:
+        """Forget the keys typed and not yet down (a reset)."""
+        self.queue.clear()
 
     def key_wait(self) -> bool:
-        if self.down is not None:
-            return False
-        if not self.queue:
-            self.waiting = True
-            if self.stop_at_keywait:
-                self.machine.scheduler.request_stop("keywait")
-                return True
-            return False
-        self.waiting = False
-        self._press_when_free()
+        if self.down is not None or self.queue:
+            self.waiting = False
+            return False                   # GETKY's next scan takes the next key
+        self.waiting = True
+        if self.stop_at_keywait:
+            self.machine.scheduler.request_stop("keywait")
+            return True
         return False
 
-    def _roonek_entry(self, pc: int) -> bool:
-        ret, _ = _return_address(self.machine)
-        if ret < MONITOR_ROM_START and self.down is None and self.queue:
-            self._press_when_free()        # a program's GET asks for a key
+    def _look(self, pc: int = 0) -> bool:
+        """The firmware is about to look for a new key (DEBKEY, the 5 ms before each scan of
+        GETKY, RCHEK and GET): the next key goes down for it."""
+        if self.down is None and self.queue and self.now >= self._free_at:
+            self.press(self.queue.popleft(), HUMAN_HOLD)
         return False
 
-    def _press_when_free(self) -> None:
-        if self.now >= self._free_at:
-            self._press_next()
-        else:
-            self._schedule_at(self._free_at)
-
-    def _press_next(self) -> None:
-        self.machine.scheduler.cancel(self._token)
-        self._token = None
-        self.press(self.queue.popleft(), HUMAN_HOLD)
-        self._head_since = self.now
+    def _before_scan(self, columns: int, cycle: int) -> None:
+        if self.machine.cpu.pc < MONITOR_ROM_START:
+            self._look()                   # a program reads the matrix (BASIC's break check)
 
     def release(self) -> None:
         super().release()
         self._free_at = self.now + HUMAN_GAP
-        self._head_since = max(self._head_since, self._free_at)
-        self._schedule_busy_press()
 
     def decoded(self) -> None:
         pass                               # a person lets go in their own time
-
-    def _schedule_busy_press(self) -> None:
-        """The next key goes down even if the firmware never waits for one: F1 (BASIC's
-        break key) soon, other keys after a longer while (programs scanning the matrix)."""
-        if self.queue and self.down is None:
-            delay = HUMAN_WAIT if self.queue[0].key == "F1" else HUMAN_FALLBACK
-            self._schedule_at(max(self._free_at, self._head_since + delay))
-
-    def _schedule_at(self, cycle: int) -> None:
-        sched = self.machine.scheduler
-        sched.cancel(self._token)
-        self._token = sched.schedule(max(cycle, self.now), self._busy_press)
-
-    def _busy_press(self, cycle: int) -> None:
-        self._token = None
-        if self.queue and self.down is None and self.now >= self._free_at:
-            self._press_next()
-        else:
-            self._schedule_busy_press()

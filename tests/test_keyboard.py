@@ -1,5 +1,6 @@
 """The keyboard: the matrix, the chords that type each character, and the typists that
-press the keys (scripted exactly at the firmware's key waits, or as a person does)."""
+press the keys (scripted exactly at the firmware's key waits; a person's typist on the whole
+machine: tests/test_human_typist.py)."""
 import pytest
 from rigs import KEY_ECHO, FakeCpu, assemble_monitor
 
@@ -8,7 +9,7 @@ from aim65.core.scheduler import Scheduler
 from aim65.devices.keyboard import CTRL, F1, MATRIX, RETURN, Keyboard, chord_for, decode, shifted
 from aim65.machine import Machine
 from aim65.keynotation import Key
-from aim65.typist import HOLD_LIMIT, HUMAN_HOLD, HumanTypist
+from aim65.typist import HOLD_LIMIT
 
 
 class FakeRiot:
@@ -152,27 +153,3 @@ def test_a_key_nothing_decodes_comes_up_after_the_hold_limit():
     assert m.keyboard.pressed
     m.run(200)
     assert not m.keyboard.pressed and m.cycles - start >= HOLD_LIMIT
-
-
-def test_a_person_holds_a_key_long_enough_for_a_program_that_polls_the_matrix():
-    m = Machine(MachineConfig().with_rom("Z23+Z22", assemble_monitor(BREAK_POLL)))
-    typist = HumanTypist(m)
-    m.use_typist(typist)
-    m.run(10_000)
-    m.type("[")                                  # F1, pressed while the program runs
-    m.run(200_000)
-    assert m.peek(0x10) > 0                      # the loop saw the key
-    assert not m.keyboard.pressed                # and it came up again
-    assert HUMAN_HOLD >= 20_000
-
-
-def test_a_person_types_in_order_even_while_the_firmware_is_busy():
-    m = echo_machine()
-    typist = HumanTypist(m)
-    m.use_typist(typist)
-    assert m.run(100_000) == "keywait"
-    m.type("PRINT [X]\n")
-    for _ in range(200):
-        if m.run(2_000_000) == "keywait" and not typist.queue:
-            break
-    assert m.transcript == "PRINT [X]\n"
