@@ -1,16 +1,16 @@
-"""The interactive front end: the host terminal as the AIM's keyboard and display line.
+"""The line front end: the host terminal as the AIM's keyboard, the display stream as lines.
 
-The terminal is put in raw mode; typed keys go to a person-like typist
-(`aim65/typist.py` HumanTypist: each key held and released for human times, in
-the order typed; '[' is F1, BASIC's break key). The display stream is shown as
-a terminal would show it (CR as a new line, rubout erasing the last character).
-With the robot attached, its status line stays on the last row.
+The terminal is put in raw mode; typed keys go through the key map
+(`hostkeys.py`: caps lock, F1-F3, PRINT, LF, the front end's own keys) to a
+person-like typist (`aim65/typist.py` HumanTypist), and the machine runs live
+(`live.py`). The display stream is shown as a terminal would show it (CR as a
+new line, rubout erasing the last character). The last row is a status row: the
+peripherals' state fitted to the width (`views.py`), or the key legend, and for
+a few seconds what the front end has to say about a key (one the AIM lacks).
+Events of the run (RESET, a stop, a loaded program) are lines of their own.
 
-The machine runs in slices; when it waits for a key the host sleeps in select()
-until one arrives, unless a timed event is pending (a leg still moving), in which
-case emulated time goes on at about real speed meanwhile. Ctrl-C ends the
-session cleanly (or calls `on_interrupt(machine)`, which the debugger can use;
-it returns True to go on).
+Ctrl-C ends the session cleanly (or calls `on_interrupt(machine)`, which the
+debugger uses; it returns True to go on).
 """
 from __future__ import annotations
 
@@ -20,15 +20,13 @@ import shutil
 import sys
 import time
 
-from aim65.core.scheduler import NEVER
-from aim65.frontend.scripted import BootError, boot
-from aim65.typist import HumanTypist
+from aim65.frontend.hostkeys import LEGEND, TerminalInput
+from aim65.frontend.live import BootError, LiveMachine
+from aim65.frontend.views import status_line, views_for
 
-SLICE_CYCLES = 20_000
-IDLE_TICK_S = 0.01
-IDLE_TICK_CYCLES = 10_000          # 10 ms at 1 MHz
 STATUS_EVERY_S = 0.2
-CTRL_C = 0x03
+NOTICE_S = 3.0
+SEQUENCE_WAIT_S = 0.03          # the rest of an escape sequence comes within this
 
 
 def terminal_text(value: int) -> str:
@@ -43,20 +41,28 @@ def terminal_text(value: int) -> str:
     return chr(value)
 
 
+def key_help(caps_lock: bool) -> str:
+    keys = ", ".join(f"{host} = {aim}" for host, aim in LEGEND)
+    return (f"keys: {keys}; caps lock {'on' if caps_lock else 'off'} (F7); F5 = RESET, "
+            "F6 = the RUN/STEP switch, Ctrl-C = quit")
+
+
 class TerminalSession:
-    def __init__(self, machine, in_fd: int = 0, out_fd: int = 1, on_interrupt=None) -> None:
-        self.machine = machine
-        self.robot = machine.peripherals.get("robot")
-        self.typist = HumanTypist(machine)
-        machine.use_typist(self.typist)
+    def __init__(self, live: LiveMachine, in_fd: int = 0, out_fd: int = 1, on_interrupt=None,
+                 views=()) -> None:
+        self.live = live
+        self.machine = live.machine
+        self.input = TerminalInput(live.keys)
         self.in_fd = in_fd
         self.out_fd = out_fd
         self.on_interrupt = on_interrupt
-        self.returns_typed = 0
+        self.views = views_for(self.machine, views)
+        self.quit = False
         self._status_at = 0.0
         self._status_line = None
-        self._rows = shutil.get_terminal_size((80, 24)).lines
-        self.quit = False
+        self._notice: tuple[str, float] | None = None
+        self._size = (0, 0)
+        live.notice_listeners.append(self.on_notice)
 
     # -- output -----------------------------------------------------------
 
@@ -67,39 +73,64 @@ class TerminalSession:
     def on_terminal_byte(self, value: int) -> None:
         self.write(terminal_text(value))
 
+    def on_notice(self, text: str, lasting: bool) -> None:
+        if lasting:
+            self.write(f"\r\n[aim65: {text}]\r\n")
+        else:
+            self.write("\a")
+            self._notice = (text, time.monotonic() + NOTICE_S)
+            self.show_status(force=True)
+
+    def start_screen(self) -> None:
+        """Keep the last row for the status row (a scroll region above it)."""
+        columns, rows = shutil.get_terminal_size((80, 24))
+        self._size = (columns, rows)
+        self.write(f"\x1b[1;{rows - 1}r\x1b[{rows - 1};1H")
+        self._status_line = None
+
+    def end_screen(self) -> None:
+        rows = self._size[1]
+        self.write(f"\x1b[r\x1b[{rows};1H\x1b[2K")
+
+    def status_text(self, width: int) -> str:
+        if self._notice is not None:
+            if time.monotonic() < self._notice[1]:
+                return self._notice[0][:width]
+            self._notice = None
+        for view in self.views:
+            device = self.machine.peripherals[view.name]
+            return status_line(view, device.report(), width)
+        caps = "CAPS" if self.live.caps_lock else "caps off"
+        step = "STEP" if self.machine.step_switch else "RUN"
+        return f"{step} {caps} | [ ] ^ = F1 F2 F3, \\ = PRINT, ` = LF, F5 RESET, Ctrl-C quit"[:width]
+
     def show_status(self, force: bool = False) -> None:
-        if self.robot is None:
-            return
         now = time.monotonic()
         if not force and now - self._status_at < STATUS_EVERY_S:
             return
         self._status_at = now
-        line = self.robot.status_line()[: shutil.get_terminal_size((80, 24)).columns - 1]
+        size = shutil.get_terminal_size((80, 24))
+        if tuple(size) != self._size:
+            self.start_screen()
+        line = self.status_text(size.columns - 1)
         if line == self._status_line:
             return
         self._status_line = line
-        # save cursor, last row, clear it, write, restore cursor
-        self.write(f"\x1b7\x1b[{self._rows};1H\x1b[2K{line}\x1b8")
+        # save the cursor, the last row: clear it, write, restore the cursor
+        self.write(f"\x1b7\x1b[{size.lines};1H\x1b[2K{line}\x1b8")
 
     # -- input ------------------------------------------------------------
 
-    def feed(self, data: bytes) -> None:
-        machine = self.machine
-        for b in data:
-            if b == CTRL_C:
+    def feed(self, data: bytes, final: bool = True) -> None:
+        for typed in self.input.feed(data, final):
+            if typed.action == "quit":
                 if self.on_interrupt is None or not self.on_interrupt(self.machine):
                     self.quit = True
                     return
                 continue
-            if b in (0x0D, 0x0A):
-                machine.type("\n")
-                self.returns_typed += 1
-            elif b in (0x7F, 0x08):
-                machine.type("\x7f")
-            else:
-                machine.type(chr(b))
+            self.live.press(typed)
 
-    def read_available(self, timeout: float) -> bool:
+    def read_available(self, timeout: float | None) -> bool:
         ready, _, _ = select.select([self.in_fd], [], [], timeout)
         if not ready:
             return False
@@ -107,87 +138,60 @@ class TerminalSession:
         if not data:
             self.quit = True
             return False
+        # an escape sequence cut by the read: its rest comes at once
+        while data[-3:].rfind(b"\x1b") >= 0 and select.select([self.in_fd], [], [], SEQUENCE_WAIT_S)[0]:
+            more = os.read(self.in_fd, 256)
+            if not more:
+                break
+            data += more
         self.feed(data)
         return True
 
     # -- the loop ---------------------------------------------------------
 
-    def loop(self, max_cycles: int | None = None, program: str | None = None) -> int:
-        machine = self.machine
+    def loop(self) -> int:
+        live = self.live
         while not self.quit:
-            budget = SLICE_CYCLES
-            if max_cycles is not None:
-                budget = min(budget, max_cycles - machine.cycles)
-                if budget <= 0:
-                    self.write(f"\r\n[aim65: stopped at the cycle limit {max_cycles}]\r\n")
-                    return 1
-            reason = machine.run(budget)
-            self.read_available(0)
+            wait = live.step()
             self.show_status()
-            if reason == "keywait":
-                # the dialogue is over only once BASIC has taken both RETURNs from the queue
-                if program is not None and self.returns_typed >= 2 and not self.typist.queue:
-                    self._load(program)
-                    program = None
-                self.wait_for_key()
-            elif reason not in ("limit", None):
-                self.write(f"\r\n[aim65: stopped: {reason} at PC=${machine.cpu.pc:04X}]\r\n")
-                return 1
-        return 0
-
-    def wait_for_key(self) -> None:
-        """Sleep until a key arrives; keep emulated time going while an event is pending."""
-        machine = self.machine
-        typist = self.typist
-        while not self.quit and not typist.queue:
-            self.show_status(force=True)
-            if machine.scheduler.next_event() == NEVER:
-                self.read_available(None)
-                continue
-            start = time.monotonic()
-            typist.stop_at_keywait = False
-            try:
-                machine.run(IDLE_TICK_CYCLES)
-            finally:
-                typist.stop_at_keywait = True
-            self.read_available(max(0.0, IDLE_TICK_S - (time.monotonic() - start)))
-
-    def _load(self, program: str) -> None:
-        from basic.loader import LoadError, load_program
-        try:
-            end = load_program(self.machine, program)
-        except LoadError as exc:
-            self.write(f"\r\n[aim65: --load: {exc}]\r\n")
-            return
-        self.write(f"[aim65: program loaded, ends at ${end:04X}]\r\n")
+            if live.stopped == "cycle limit":
+                return live.status
+            if wait is None:
+                # nothing to do until a key comes: wake now and then for the status row
+                self.read_available(STATUS_EVERY_S if self._notice else None)
+            else:
+                self.read_available(wait)
+        return live.status
 
 
-def run(machine, enter_basic: bool = True, max_cycles: int | None = None,
-        program: str | None = None, on_interrupt=None) -> int:
+def run(machine, enter_basic: bool = True, max_cycles: int | None = None, after_dialogue=None,
+        on_interrupt=None, caps_lock: bool = True, views=()) -> int:
     import termios
     import tty
 
-    session = TerminalSession(machine, on_interrupt=on_interrupt)
-    robot = session.robot
+    live = LiveMachine(machine, enter_basic=enter_basic, max_cycles=max_cycles,
+                       after_dialogue=after_dialogue, caps_lock=caps_lock)
+    session = TerminalSession(live, on_interrupt=on_interrupt, views=views)
     fd = sys.stdin.fileno()
     saved = termios.tcgetattr(fd)
     tty.setraw(fd)
     try:
-        if robot is not None:
-            # keep the last row for the status line
-            session.write(f"\x1b[1;{session._rows - 1}r\x1b[{session._rows - 1};1H")
+        session.start_screen()
+        session.write(f"[aim65: {key_help(caps_lock)}]\r\n")
+        for view in session.views:
+            if view.legend:
+                session.write(f"[aim65: the last row: {view.legend}]\r\n")
         if not enter_basic:
             machine.stream.listeners.append(session.on_terminal_byte)
         try:
-            boot(machine, enter_basic)
+            live.boot()
         except BootError as exc:
             session.write(f"aim65: {exc}\r\n")
             return 1
         if enter_basic:
             machine.stream.listeners.append(session.on_terminal_byte)
-        return session.loop(max_cycles, program)
+        return session.loop()
     finally:
-        if robot is not None:
-            session.write(f"\x1b[r\x1b[{session._rows};1H\r\n")
+        session.end_screen()
         termios.tcsetattr(fd, termios.TCSADRAIN, saved)
         session.write("\r\n")

@@ -1,0 +1,50 @@
+"""The interactive front ends as the command line chooses them: the full-screen panel or
+the line front end, and how the panel shows the robot (a view of its report)."""
+from __future__ import annotations
+
+import os
+import shutil
+import sys
+
+from aim65.frontend.views import Column, Gauge, PeripheralView
+from peripherals.leg import MAX_LENGTH_IN, MIN_LENGTH_IN
+from peripherals.motor import BACKWARD, FORWARD, STOP
+
+PANEL_MIN_SIZE = (80, 24)
+
+ROBOT_VIEW = PeripheralView(
+    name="robot", title="robot: six controller boards (user VIA)", unit_heading="leg",
+    columns=(Column("motors", "dir", 3, marks={FORWARD: "+", BACKWARD: "-", STOP: "="}, sep=""),
+             Column("registers", "register", 8), Column("counters", "counter", 7, sep="/")),
+    gauge=Gauge(Column("lengths_in", "length", 6), MIN_LENGTH_IN, MAX_LENGTH_IN, "in"),
+    flags=(("movement_complete", "PB4"),),
+    pin_labels={**{f"PA{i}": f"data {i}" for i in range(8)}, "PB0": "select C", "PB1": "select B",
+                "PB2": "select A", "PB4": "movement complete", "PB6": "data 8", "PB7": "data 9"},
+    legend="robot, per leg K:length in inches, motor (+ out, - in, = stopped), register/counter; "
+           "PB4 = movement complete",
+)
+VIEWS = (ROBOT_VIEW,)
+
+
+def add_frontend_arguments(parser) -> None:
+    group = parser.add_argument_group("at a terminal")
+    choice = group.add_mutually_exclusive_group()
+    choice.add_argument("--plain", action="store_true",
+                        help="the line front end instead of the full-screen panel")
+    choice.add_argument("--panel", action="store_true",
+                        help="the full-screen panel even where it would not be the default")
+    group.add_argument("--no-caps-lock", action="store_true",
+                       help="type lowercase letters as lowercase (default: as capitals, as the AIM's "
+                            "keyboard types them); F7 toggles it")
+
+
+def use_panel(args) -> bool:
+    """The panel at a terminal of at least 80x24 (not TERM=dumb), unless --plain."""
+    if getattr(args, "plain", False):
+        return False
+    if getattr(args, "panel", False):
+        return True
+    if not (sys.stdin.isatty() and sys.stdout.isatty()) or os.environ.get("TERM", "") in ("", "dumb"):
+        return False
+    size = shutil.get_terminal_size((0, 0))
+    return size.columns >= PANEL_MIN_SIZE[0] and size.lines >= PANEL_MIN_SIZE[1]
