@@ -48,3 +48,27 @@ def use_panel(args) -> bool:
         return False
     size = shutil.get_terminal_size((0, 0))
     return size.columns >= PANEL_MIN_SIZE[0] and size.lines >= PANEL_MIN_SIZE[1]
+
+
+def run_interactive(machine, args, enter_basic: bool, after_dialogue=None, observers=(),
+                    title: str = "AIM 65") -> int:
+    """A person at the machine: the panel or the line front end (`use_panel`); the exit status."""
+    caps_lock = not getattr(args, "no_caps_lock", False)
+    max_cycles = getattr(args, "max_cycles", None)
+    if not use_panel(args):
+        from aim65.frontend import terminal
+        return terminal.run(machine, enter_basic=enter_basic, max_cycles=max_cycles,
+                            after_dialogue=after_dialogue, caps_lock=caps_lock, views=VIEWS)
+    from aim65.frontend.live import LiveMachine
+    from aim65.frontend.panel.app import run_panel
+    from aim65.frontend.panel.model import Runner
+    from aim65.frontend.views import views_for
+
+    live = LiveMachine(machine, enter_basic=enter_basic, max_cycles=max_cycles,
+                       after_dialogue=after_dialogue, caps_lock=caps_lock)
+    runner = Runner(live, views_for(machine, VIEWS), observers)
+    status = run_panel(runner, title)
+    # what the panel showed last stays readable after it closes
+    for line in runner.terminal.tail(8):
+        print(line.lstrip("\x00"))
+    return status

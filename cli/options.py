@@ -124,15 +124,20 @@ def add_machine_arguments(parser: argparse.ArgumentParser, robot: bool = True) -
                         help="type the keys in FILE ('-' = stdin), print what the machine showed, "
                              "and exit when it waits for a key with none left")
     parser.add_argument("--max-cycles", type=cycles, metavar="N",
-                        help="stop after N emulated cycles from power-up (exit status 1)")
+                        help="stop after N emulated cycles counted from power-up, with a notice "
+                             "(exit status 1)")
     parser.add_argument("--report", metavar="FILE.json", help="write the machine's end state as JSON")
     parser.add_argument("--printer", metavar="FILE",
                         help="write the printer's paper tape to FILE as it is printed")
     parser.add_argument("--step", action="store_true", help="the RUN/STEP switch on STEP at power-up")
     parser.add_argument("--tty", action="store_true", help="the KB/TTY switch on TTY")
+    parser.add_argument("--no-printer", action="store_true",
+                        help="the printer switched off (the monitor then says PRINTER DOWN)")
     parser.add_argument("--engine", choices=ENGINES, default="translate",
                         help="translate: run unchanging code as translated Python (default); "
                              "step: py65 one instruction at a time (the same machine, slower)")
+    from cli.frontend import add_frontend_arguments
+    add_frontend_arguments(parser)
     if robot:
         add_robot_arguments(parser)
 
@@ -179,6 +184,7 @@ def check_output_path(path: str | None, option: str) -> None:
 def machine_config(args, with_robot: bool = True) -> MachineConfig:
     """The MachineConfig the options describe (every ROM file read and checked)."""
     config = MachineConfig(ram_kib=args.ram, step=getattr(args, "step", False),
+                           printer=not getattr(args, "no_printer", False),
                            tty=getattr(args, "tty", False), engine=getattr(args, "engine", "translate"))
     if getattr(args, "monitor_rom", None):
         paths = args.monitor_rom.split(",")

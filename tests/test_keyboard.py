@@ -153,3 +153,14 @@ def test_a_key_nothing_decodes_comes_up_after_the_hold_limit():
     assert m.keyboard.pressed
     m.run(200)
     assert not m.keyboard.pressed and m.cycles - start >= HOLD_LIMIT
+
+
+def test_a_key_getky_handles_itself_is_followed_by_the_next_when_it_scans_again():
+    # this GETKY treats Z as LF is treated: acted on inside, then it waits for another key
+    # in its own loop, without entering GETKY again (the typist must see that it still waits)
+    code = KEY_ECHO.replace("GETKY:\nscan:", "GETKY:\n    nop\nscan:")
+    code = code.replace("    lda keys,x\n    rts\n", "    lda keys,x\n    cmp #$5a\n    beq scan\n    rts\n")
+    m = Machine(MachineConfig().with_rom("Z23+Z22", assemble_monitor(code)))
+    m.type("AZB")
+    assert m.run(5_000_000) == "keywait"
+    assert m.transcript == "AB"
