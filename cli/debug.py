@@ -55,6 +55,8 @@ def run(args) -> int:
         if commands is not None:
             console.run_script(commands)
         elif sys.stdin.isatty():
+            from cli.frontend import debugger_front_end
+            console.front_end = debugger_front_end(args)
             console.interact()
         else:
             console.run_script(sys.stdin.read().splitlines())

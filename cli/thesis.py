@@ -54,10 +54,22 @@ def _show(outcome, prompt: str, out) -> None:
 
 
 def _live(machine, robot, out) -> None:
-    """One overwritten line while the legs move: the AIM's display and the legs."""
+    """One overwritten line while the legs move: the AIM's display and the legs, fitted to
+    the terminal's width (what the values are is said once, before the first move)."""
+    from aim65.frontend.views import status_line
+    from cli.frontend import ROBOT_VIEW
+
+    global _live_explained
     width = shutil.get_terminal_size((100, 24)).columns - 1
-    out.write("\r\x1b[K" + f"[{machine.display.text.rstrip():<20}] {robot.status_line()}"[:width])
+    if not _live_explained:
+        out.write(f"(while the legs move: [the AIM's display] {ROBOT_VIEW.legend})\n")
+        _live_explained = True
+    head = f"[{machine.display.text.rstrip():<20}] "
+    out.write("\r\x1b[K" + head + status_line(ROBOT_VIEW, robot.report(), width - len(head)))
     out.flush()
+
+
+_live_explained = False
 
 
 def _prompt(machine) -> str:
@@ -65,6 +77,7 @@ def _prompt(machine) -> str:
 
 
 def run(args) -> int:
+    from cli.frontend import use_panel
     from peripherals.kinematics import PoseError, parse_pose
     from thesis.session import PROMPT, ThesisRun
 
@@ -107,6 +120,10 @@ def run(args) -> int:
                     _show(outcome, prompt, out)
                     if outcome.message.startswith("(still running"):
                         status = 1
+            elif use_panel(args):
+                from cli.thesis_panel import run_thesis_panel
+                status, panel_outcomes = run_thesis_panel(session, args, PROMPT)
+                outcomes.extend(panel_outcomes)
             else:
                 out.write(first.lstrip("\n"))
                 while True:

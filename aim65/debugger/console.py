@@ -94,6 +94,7 @@ class Console(cmd.Cmd):
         self.quit = False
         self.live = False          # interact(): continue runs with the terminal attached
         self._line_open = False    # a live continue left the terminal in mid-line
+        self.front_end = None      # a live continue's front end (the command line gives the panel)
 
     # -- helpers -------------------------------------------------------------
 
@@ -271,7 +272,13 @@ class Console(cmd.Cmd):
 
     def _continue_live(self, max_cycles):
         """continue at a terminal: what the program prints appears as it runs, typed keys go
-        to the AIM's keyboard, and a key wait sleeps until the user types; Ctrl-C stops."""
+        to the AIM's keyboard, and a key wait sleeps until the user types; Ctrl-C stops.
+        With a front end given (`front_end(console, max_cycles) -> stop`: the panel), it runs
+        the machine instead."""
+        if self.front_end is not None:
+            stop = self.front_end(self, max_cycles)
+            self._shown = len(self.m.transcript)
+            return stop
         import os
         import select
         import termios

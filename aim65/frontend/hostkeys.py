@@ -40,8 +40,8 @@ NAMED = {"enter": "\r", "return": "\r", "backspace": "\x7f", "delete": "\x7f", "
          "ctrl+m": "\r", "ctrl+j": "\r", "ctrl+i": None, "ctrl+left_square_bracket": "\x1b"}
 
 # what a legend shows: (host key, AIM key)
-LEGEND = (("[ or F1", "F1"), ("] or F2", "F2"), ("^ or F3", "F3"), ("\\", "PRINT"), ("`", "LF"),
-          ("Ctrl-\\", "CTRL-PRINT"), ("Esc", "ESC"), ("Backspace", "DEL"))
+LEGEND = (("[", "F1"), ("]", "F2"), ("^", "F3"), ("\\", "PRINT"), ("`", "LF"),
+          ("Ctrl-\\", "CTRL-PRINT"), ("Esc", "ESC"), ("Bksp", "DEL"))
 
 
 def describe(ch: str) -> str:

@@ -30,8 +30,14 @@ IDLE_TICK_CYCLES = 10_000          # 10 ms at 1 MHz
 
 class LiveMachine:
     def __init__(self, machine, enter_basic: bool = False, max_cycles: int | None = None,
-                 after_dialogue=None, caps_lock: bool = True) -> None:
+                 after_dialogue=None, caps_lock: bool = True, run=None,
+                 limit_name: str = "--max-cycles {n} (emulated cycles from power-up)") -> None:
+        """max_cycles: the machine's cycle count at which the run stops (None: never).
+        run(cycles) -> stop reason: how a slice runs (default machine.run; the debugger passes
+        its own, which stops at breakpoints)."""
         self.machine = machine
+        self.run_slice = run or machine.run
+        self.limit_name = limit_name
         self.enter_basic = enter_basic
         self.max_cycles = max_cycles
         # BASIC's cold start answered (both RETURNs taken): after_dialogue(machine) -> a notice
@@ -147,12 +153,13 @@ class LiveMachine:
             if cycles <= 0:
                 self._stop_at_limit()
                 return "limit"
-        reason = machine.run(cycles)
+        reason = self.run_slice(cycles)
         if reason in ("keywait", "limit", None):
             if reason == "limit" and self.max_cycles is not None and machine.cycles >= self.max_cycles:
                 self._stop_at_limit()
             return reason
         if reason.startswith("no memory at"):
+            # the scripted front end's end; here the AIM would run into the empty socket's garbage
             where = reason.rsplit(" ", 1)[-1]
             self._stop(f"no memory at ${where}",
                        f"the CPU fetched an instruction at ${where}, where there is no memory "
@@ -162,8 +169,8 @@ class LiveMachine:
         return reason
 
     def _stop_at_limit(self) -> None:
-        self._stop("cycle limit", f"stopped by --max-cycles {self.max_cycles} (emulated cycles from "
-                                  f"power-up) at PC=${self.machine.cpu.pc:04X}")
+        self._stop("cycle limit", f"stopped by {self.limit_name.format(n=self.max_cycles)} "
+                                  f"at PC=${self.machine.cpu.pc:04X}")
 
     def _stop(self, why: str, text: str) -> None:
         self.stopped = why

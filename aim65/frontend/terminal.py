@@ -165,7 +165,9 @@ class TerminalSession:
 
 
 def run(machine, enter_basic: bool = True, max_cycles: int | None = None, after_dialogue=None,
-        on_interrupt=None, caps_lock: bool = True, views=()) -> int:
+        on_interrupt=None, caps_lock: bool = True, views=(), boot: bool = True) -> int:
+    """Run the machine at the terminal until the person quits; the exit status. boot=False:
+    the machine runs already (its display stream from now on)."""
     import termios
     import tty
 
@@ -181,17 +183,20 @@ def run(machine, enter_basic: bool = True, max_cycles: int | None = None, after_
         for view in session.views:
             if view.legend:
                 session.write(f"[aim65: the last row: {view.legend}]\r\n")
-        if not enter_basic:
+        if not enter_basic or not boot:
             machine.stream.listeners.append(session.on_terminal_byte)
-        try:
-            live.boot()
-        except BootError as exc:
-            session.write(f"aim65: {exc}\r\n")
-            return 1
-        if enter_basic:
-            machine.stream.listeners.append(session.on_terminal_byte)
+        if boot:
+            try:
+                live.boot()
+            except BootError as exc:
+                session.write(f"aim65: {exc}\r\n")
+                return 1
+            if enter_basic:
+                machine.stream.listeners.append(session.on_terminal_byte)
         return session.loop()
     finally:
+        if session.on_terminal_byte in machine.stream.listeners:
+            machine.stream.listeners.remove(session.on_terminal_byte)
         session.end_screen()
         termios.tcsetattr(fd, termios.TCSADRAIN, saved)
         session.write("\r\n")

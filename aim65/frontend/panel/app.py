@@ -33,7 +33,7 @@ PanelScreen { layout: vertical; background: rgb(16,16,16); }
 #led { height: 4; border: round rgb(160,40,40); border-title-color: rgb(230,90,90); }
 #terminal { height: 1fr; border: round rgb(90,90,140); }
 #tape { width: 24; border: round rgb(200,200,190); }
-#machine { height: auto; max-height: 12; border: round rgb(60,140,60); }
+#machine { border: round rgb(60,140,60); }
 #legend { height: 2; }
 """
 
@@ -69,7 +69,8 @@ class PanelApp(App, inherit_bindings=False):
             tape.border_title = "printer"
             yield tape
         machine = MachinePane(id="machine")
-        machine.border_title = "user VIA" + "".join(f" + {v.title}" for v in self.runner.views)
+        machine.border_title = "user VIA pins" + "".join(f" · {v.title}" for v in self.runner.views)
+        machine.styles.height = 2 + 1 + sum(1 + n for n in self.runner.unit_counts)
         yield machine
         yield KeyLegend(id="legend")
 
@@ -83,6 +84,10 @@ class PanelApp(App, inherit_bindings=False):
             self._shown = snapshot.version
             for part in self.query("LedDisplay, TerminalPane, PrinterTape, MachinePane, KeyLegend"):
                 part.show(snapshot)
+            self.query_one("#led").border_subtitle = f"{snapshot.state} · cycle {snapshot.cycles:,} · " \
+                                                     f"PC ${snapshot.pc:04X}"
+            self.query_one("#tape").border_subtitle = f"{snapshot.paper_count} lines"
+
         if self.runner.finished.is_set() and self.runner.until is not None:
             self.exit()
 

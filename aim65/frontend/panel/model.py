@@ -81,6 +81,8 @@ class Runner:
         self.live = live
         self.machine = live.machine
         self.views = list(views)
+        # the units each view shows (the robot's six boards), for the screen's layout
+        self.unit_counts = [view.units(self.machine.peripherals[view.name].report()) for view in self.views]
         self.observers = list(observers)
         self.boot_first = boot
         self.until = until            # until(live) -> True: the session is over (the debugger's stop)
@@ -95,6 +97,12 @@ class Runner:
         self._notice: tuple[str, float] | None = None
         self._version = 0
         self._thread = threading.Thread(target=self._main, name="aim65-machine", daemon=True)
+        # what the machine showed and printed before the panel (a session already under way)
+        for ch in self.machine.transcript[-4000:]:
+            self.terminal.byte(0x0D if ch == "\n" else ord(ch))
+        for line in self.machine.printer.text().splitlines()[-KEEP_LINES:]:
+            self.paper.append(line)
+        self.paper_count = len(self.machine.printer.lines)
         self.machine.stream.listeners.append(self.terminal.byte)
         self.machine.printer.add_line_listener(self._printed)
         live.notice_listeners.append(self._noticed)
@@ -204,7 +212,12 @@ class Runner:
         base = MONITOR_RAM["DIBUFF"]
         line = "".join(chr(c & 0x7F) if 0x20 <= c & 0x7F < 0x7F else " "
                        for c in ram[base:base + min(column, LINE_BUFFER)])
-        state = machine.user_via.state()
+        via = machine.user_via
+        state = via.state()
+        now = machine.scheduler.now
+        # the levels with what the peripherals drive on the inputs (PB4 from the boards);
+        # state() leaves the input sources out (it has no side effects)
+        state["PA"], state["PB"] = via._pins("A", now), via._pins("B", now)
         reports = []
         for view in self.views:
             device = machine.peripherals.get(view.name)

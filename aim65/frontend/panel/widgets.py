@@ -53,8 +53,6 @@ class LedDisplay(Part):
             text.append(ch if ch != " " else "·", style)
             if wide and i < 19:
                 text.append(" ", LED_OFF)
-        status = f"  {s.state}"
-        text.append(status[:max(0, width - text.cell_len)], "dim")
         if height < 2:
             return text
         text.append("\n")
@@ -92,7 +90,8 @@ class TerminalPane(Part):
         text = Text()
         for n, line in enumerate(lines):
             if line.startswith("\x00"):
-                text.append(line[1:width + 1], FRONT_END)
+                line = line[1:]
+                text.append(line if len(line) <= width else line[:width - 1] + "…", FRONT_END)
             else:
                 # a long line shows its end, as the cursor is there
                 text.append(line if len(line) <= width else line[-width:])
@@ -148,7 +147,6 @@ class MachinePane(Part):
         gauge = view.gauge
         fixed = len(head) + 1
         if gauge is not None:
-            scale_label = f"{gauge.column.heading} {gauge.low:g}..{gauge.high:g} {gauge.unit}"
             bar = max(8, width - fixed - gauge.column.width - 3)
             head += " " + f"{gauge.column.heading:>{gauge.column.width}}" + "  " + \
                 f"{gauge.low:g}".ljust(bar - len(f"{gauge.high:g}")) + f"{gauge.high:g} {gauge.unit}"
@@ -179,7 +177,8 @@ class MachinePane(Part):
 
 
 class KeyLegend(Part):
-    """The switches, the caps lock, the front end's keys and the key map; a notice over it."""
+    """The switches, the caps lock, the printer, the front end's keys and the key map; a
+    notice over the key map for a few seconds."""
 
     def draw(self, s, width, height):
         text = Text()
@@ -188,10 +187,10 @@ class KeyLegend(Part):
         text.append(" ")
         text.append(" CAPS " if s.caps_lock else " caps off ", "bold black on cyan" if s.caps_lock
                     else "bold white on blue")
+        text.append(" ")
         text.append(" printer on " if s.printer_on else " printer off ", "black on white" if s.printer_on
                     else "white on rgb(60,60,60)")
-        text.append(f" cycle {s.cycles:,}  PC ${s.pc:04X} ", "dim")
-        own = "  F5 RESET  F6 RUN/STEP  F7 caps lock  Ctrl-C quit"
+        own = "  F5 RESET  F6 RUN/STEP  F7 caps  Ctrl-C quit"
         text.append(own[:max(0, width - text.cell_len)], "bold")
         text.append("\n")
         if s.notice:
