@@ -25,11 +25,32 @@ def _tokenizer():
     return tokenizer
 
 
+def as_typed(source: str) -> str:
+    """A program as it would have been typed at the AIM, whose keyboard types capitals:
+    lowercase letters become capitals, except inside double quotes and in the rest of a
+    line after REM (a string and a remark are kept as written). Keywords written in
+    lowercase are so recognised."""
+    lines = []
+    for line in source.split("\n"):
+        out, quoted = [], False
+        for i, ch in enumerate(line):
+            if ch == '"':
+                quoted = not quoted
+            if not quoted and "".join(out[-3:]) == "REM":
+                out.append(line[i:])
+                break
+            out.append(ch if quoted else ch.upper())
+        lines.append("".join(out))
+    return "\n".join(lines)
+
+
 def build_image(source: str, txttab: int = DEFAULT_TXTTAB, memsiz: int | None = None):
-    """The tokenizer's ProgramImage of source; LoadError for what BASIC would refuse."""
+    """The tokenizer's ProgramImage of source (as typed: `as_typed`); LoadError for what
+    BASIC would refuse."""
     tokenizer = _tokenizer()
+    source = as_typed(source.replace("\r\n", "\n").replace("\r", "\n"))
     try:
-        return tokenizer.build_program(source.replace("\r\n", "\n").replace("\r", "\n"), txttab, memsiz)
+        return tokenizer.build_program(source, txttab, memsiz)
     except tokenizer.BasicError as exc:
         raise LoadError(str(exc)) from None
 

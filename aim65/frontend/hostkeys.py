@@ -44,6 +44,19 @@ LEGEND = (("[", "F1"), ("]", "F2"), ("^", "F3"), ("\\", "PRINT"), ("`", "LF"),
           ("Ctrl-\\", "CTRL-PRINT"), ("Esc", "ESC"), ("Bksp", "DEL"))
 
 
+KEY_NAMES = {"up": "Up arrow", "down": "Down arrow", "left": "Left arrow", "right": "Right arrow",
+             "home": "Home", "end": "End", "insert": "Insert", "pageup": "Page Up", "pagedown": "Page Down",
+             "shift+tab": "Shift-Tab", "tab": "Tab", "ctrl+i": "Tab", "unknown": "such"}
+
+
+def key_name(name: str) -> str:
+    """How a notice names a host key."""
+    if name in KEY_NAMES:
+        return KEY_NAMES[name]
+    parts = [p.capitalize() if len(p) > 1 else p.upper() for p in name.replace("_", " ").split("+")]
+    return "-".join(parts)
+
+
 def describe(ch: str) -> str:
     """How a notice names a host character."""
     if ch == " ":
@@ -98,13 +111,13 @@ class HostKeys:
         if name in NAMED:
             ch = NAMED[name]
             if ch is None:
-                return Typed(notice=f"the AIM has no {name.replace('ctrl+', 'Ctrl-').title()} key: not typed")
+                return Typed(notice=f"the AIM has no {key_name(name)} key: not typed")
             return self.char(ch)
         if name.startswith("ctrl+") and len(name) == 6 and name[5].isalpha():
             return self.char(chr(ord(name[5].upper()) - 0x40))
         if character is not None and len(character) == 1 and (character.isprintable() or character == " "):
             return self.char(character)
-        return Typed(notice=f"the AIM has no {name.replace('_', ' ')} key: not typed")
+        return Typed(notice=f"the AIM has no {key_name(name)} key: not typed")
 
 
 # a terminal's escape sequences for keys (xterm, rxvt, the Linux console): the key names

@@ -20,6 +20,7 @@ import shutil
 import sys
 import time
 
+from aim65.firmware.entries import BASIC_COLD
 from aim65.frontend.hostkeys import LEGEND, TerminalInput
 from aim65.frontend.live import BootError, LiveMachine
 from aim65.frontend.views import status_line, views_for
@@ -45,6 +46,12 @@ def key_help(caps_lock: bool) -> str:
     keys = ", ".join(f"{host} = {aim}" for host, aim in LEGEND)
     return (f"keys: {keys}; caps lock {'on' if caps_lock else 'off'} (F7); F5 = RESET, "
             "F6 = the RUN/STEP switch, Ctrl-C = quit")
+
+
+def wrapped(text: str, width: int) -> str:
+    """A front-end line as [aim65: ...], cut at spaces to the terminal's width."""
+    import textwrap
+    return "\r\n".join(textwrap.wrap(f"[aim65: {text}]", max(20, width - 1), subsequent_indent="  "))
 
 
 class TerminalSession:
@@ -75,7 +82,7 @@ class TerminalSession:
 
     def on_notice(self, text: str, lasting: bool) -> None:
         if lasting:
-            self.write(f"\r\n[aim65: {text}]\r\n")
+            self.write(f"\r\n{wrapped(text, self._size[0])}\r\n")
         else:
             self.write("\a")
             self._notice = (text, time.monotonic() + NOTICE_S)
@@ -84,6 +91,8 @@ class TerminalSession:
     def start_screen(self) -> None:
         """Keep the last row for the status row (a scroll region above it)."""
         columns, rows = shutil.get_terminal_size((80, 24))
+        if self._size[1]:
+            self.write(f"\x1b7\x1b[{self._size[1]};1H\x1b[2K\x1b8")   # the old status row
         self._size = (columns, rows)
         self.write(f"\x1b[1;{rows - 1}r\x1b[{rows - 1};1H")
         self._status_line = None
@@ -179,11 +188,19 @@ def run(machine, enter_basic: bool = True, max_cycles: int | None = None, after_
     tty.setraw(fd)
     try:
         session.start_screen()
-        session.write(f"[aim65: {key_help(caps_lock)}]\r\n")
+        width = session._size[0]
+        session.write(wrapped(key_help(caps_lock), width) + "\r\n")
         for view in session.views:
             if view.legend:
-                session.write(f"[aim65: the last row: {view.legend}]\r\n")
-        if not enter_basic or not boot:
+                session.write(wrapped(f"the last row: {view.legend}", width) + "\r\n")
+        if enter_basic and boot:
+            # BASIC's display stream starts at its cold start (as the scripted front end's)
+            def basic_started(pc):
+                machine.remove_fetch_hook(BASIC_COLD, basic_started)
+                machine.stream.listeners.append(session.on_terminal_byte)
+                return False
+            machine.add_fetch_hook(BASIC_COLD, basic_started)
+        else:
             machine.stream.listeners.append(session.on_terminal_byte)
         if boot:
             try:
@@ -191,8 +208,6 @@ def run(machine, enter_basic: bool = True, max_cycles: int | None = None, after_
             except BootError as exc:
                 session.write(f"aim65: {exc}\r\n")
                 return 1
-            if enter_basic:
-                machine.stream.listeners.append(session.on_terminal_byte)
         return session.loop()
     finally:
         if session.on_terminal_byte in machine.stream.listeners:

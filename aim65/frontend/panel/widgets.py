@@ -86,17 +86,24 @@ class TerminalPane(Part):
     """The terminal stream (what a terminal on the AIM would show), front-end lines marked."""
 
     def draw(self, s, width, height):
-        lines = s.terminal[-height:] if height else []
-        text = Text()
-        for n, line in enumerate(lines):
-            if line.startswith("\x00"):
+        import textwrap
+        rows: list[tuple[str, str]] = []
+        for line in s.terminal[-height:] if height else []:
+            if line.startswith("\x00[aim65:"):
+                # the front end's notices wrap; its tables are cut
+                rows += [(part, FRONT_END) for part in textwrap.wrap(line[1:], max(10, width),
+                                                                     subsequent_indent="  ")]
+            elif line.startswith("\x00"):
                 line = line[1:]
-                text.append(line if len(line) <= width else line[:width - 1] + "…", FRONT_END)
+                rows.append((line if len(line) <= width else line[:width - 1] + "…", FRONT_END))
             else:
                 # a long line shows its end, as the cursor is there
-                text.append(line if len(line) <= width else line[-width:])
-            if n < len(lines) - 1:
+                rows.append((line if len(line) <= width else line[-width:], ""))
+        text = Text()
+        for n, (row, style) in enumerate(rows[-height:] if height else []):
+            if n:
                 text.append("\n")
+            text.append(row, style)
         return text
 
 
