@@ -74,7 +74,8 @@ def test_a_key_the_aim_lacks_is_said_and_f7_turns_the_caps_lock_off():
         async with app.run_test(size=(80, 24)) as pilot:
             assert await until(pilot, lambda: "<" in shown(app, "#led"))
             await pilot.press("tilde")
-            assert await until(pilot, lambda: "the AIM has no key for '~': not typed" in shown(app, "#legend"))
+            notice = "the AIM has no key for '~': not typed"
+            assert await until(pilot, lambda: notice in shown(app, "#legend"))
             await pilot.press("f7")
             assert await until(pilot, lambda: "caps off" in shown(app, "#legend"))
             await pilot.press("ctrl+c")
@@ -116,8 +117,10 @@ def test_the_legs_move_live_on_the_panel():
             await typed(pilot, ["enter", "enter"])
             assert await until(pilot, lambda: "V1.1" in shown(app, "#terminal"))
             line = "POKE 40963,255:POKE 40962,239:POKE 40961,64:POKE 40960,7:POKE 40960,0"
-            await typed(pilot, [{" ": "space", ",": "comma", ":": "colon"}.get(c, c) for c in line] + ["enter"])
-            done = await until(pilot, lambda: leg0().split()[:5] == ["0", "=", "64", "64", "17.50"], timeout=30)
+            names = {" ": "space", ",": "comma", ":": "colon"}
+            await typed(pilot, [names.get(c, c) for c in line] + ["enter"])
+            there = ["0", "=", "64", "64", "17.50"]
+            done = await until(pilot, lambda: leg0().split()[:5] == there, timeout=30)
             assert done, (shown(app, "#machine"), shown(app, "#terminal"))
             assert any(" + " in row for row in seen)                  # moving out on the way
             final = leg0().split()
