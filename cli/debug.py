@@ -33,6 +33,11 @@ def run(args) -> int:
             commands = Path(args.commands).read_text().splitlines()
         except OSError as exc:
             raise UsageError(f"cannot read the command file {args.commands}: {exc.strerror}") from None
+    if args.max_cycles is not None:
+        # --max-cycles counts from power-up wherever it is taken; the debugger's runs have
+        # their own limits, counted from where they start
+        raise UsageError("aim65 debug takes no --max-cycles: give the limit to the run "
+                         "(continue N: N cycles from now)")
     if args.load and not args.basic:
         raise UsageError("--load needs --basic")
     program = read_program(args.load)

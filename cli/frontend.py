@@ -3,7 +3,6 @@ the line front end, and how the panel shows the robot (a view of its report)."""
 from __future__ import annotations
 
 import os
-import shutil
 import sys
 
 from aim65.frontend.views import Column, Gauge, PeripheralView
@@ -46,7 +45,10 @@ def use_panel(args) -> bool:
         return True
     if not (sys.stdin.isatty() and sys.stdout.isatty()) or os.environ.get("TERM", "") in ("", "dumb"):
         return False
-    size = shutil.get_terminal_size((0, 0))
+    try:
+        size = os.get_terminal_size(sys.stdout.fileno())     # the terminal's own, not $COLUMNS
+    except OSError:
+        return False
     return size.columns >= PANEL_MIN_SIZE[0] and size.lines >= PANEL_MIN_SIZE[1]
 
 
@@ -105,7 +107,7 @@ def debugger_front_end(args):
         runner = Runner(live, views_for(machine, VIEWS), boot=False,
                         until=lambda live: live.stopped is not None)
         try:
-            run_panel(runner, "AIM 65 (debugger: continue; Ctrl-C returns to the debugger)")
+            run_panel(runner, "AIM 65 · debugger continue")
         finally:
             machine.use_typist(ScriptTypist(machine, []))
             machine.set_stop_on_open_bus(open_bus)

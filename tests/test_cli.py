@@ -147,16 +147,19 @@ class PtySession:
         self.out = b""
 
     def read_until(self, marker, timeout=60.0):
+        """Wait for marker in the output, the terminal's escape sequences (the status row) left out."""
         import select
         import time
+
+        from pty_rig import ANSI
         end = time.time() + timeout
-        while marker not in self.out and time.time() < end:
+        while marker not in ANSI.sub(b"", self.out) and time.time() < end:
             if select.select([self.fd], [], [], 0.05)[0]:
                 try:
                     self.out += self.os.read(self.fd, 4096)
                 except OSError:
                     break
-        return marker in self.out
+        return marker in ANSI.sub(b"", self.out)
 
     def send(self, data: bytes):
         self.os.write(self.fd, data)

@@ -182,3 +182,26 @@ def test_ctrl_c_ends_the_line_front_end_cleanly():
     session = PtySession(["monitor", "--plain"])
     assert session.read_until(b"<")
     assert session.finish() == 0
+
+
+# -- which front end ---------------------------------------------------------------------
+
+def test_at_a_terminal_of_80x24_the_panel_is_the_default():
+    session = PtySession(["monitor"], 80, 24)
+    try:
+        assert session.read_until(b"\x1b[?1049h", plain=False)          # the full screen
+        assert session.read_until(b"F5 RESET")
+        assert session.read_until(b"ROCKWELL AIM 65")
+    finally:
+        assert session.finish() == 0
+
+
+@pytest.mark.parametrize("argv,size", [(["monitor", "--plain"], (80, 24)), (["monitor"], (79, 24))])
+def test_plain_or_a_smaller_terminal_gives_the_line_front_end(argv, size):
+    session = PtySession(argv, *size)
+    try:
+        assert session.read_until(b"[aim65: keys:")
+        assert session.read_until(b"ROCKWELL AIM 65")
+        assert b"\x1b[?1049h" not in session.out
+    finally:
+        assert session.finish() == 0
