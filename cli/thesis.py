@@ -64,8 +64,9 @@ def _live(machine, robot, out) -> None:
     if not _live_explained:
         out.write(f"(while the legs move: [the AIM's display] {ROBOT_VIEW.legend})\n")
         _live_explained = True
-    head = f"[{machine.display.text.rstrip():<20}] "
-    out.write("\r\x1b[K" + head + status_line(ROBOT_VIEW, robot.report(), width - len(head)))
+    legs = status_line(ROBOT_VIEW, robot.report(), width)
+    shown = machine.display.text.rstrip()[:max(0, width - len(legs) - 3)]    # the legs first
+    out.write("\r\x1b[K" + (f"[{shown}] " if shown else "") + legs)
     out.flush()
 
 

@@ -67,7 +67,7 @@ def test_keys_in_display_terminal_and_printer_out(size):
     runner.stop()
 
 
-def test_a_key_the_aim_lacks_is_said_and_f7_turns_the_caps_lock_off():
+def test_keys_the_aim_lacks_are_said_f7_is_the_caps_lock_ctrl_backslash_ctrl_print():
     machine, runner, app = panel()
 
     async def scenario():
@@ -78,6 +78,10 @@ def test_a_key_the_aim_lacks_is_said_and_f7_turns_the_caps_lock_off():
             assert await until(pilot, lambda: notice in shown(app, "#legend"))
             await pilot.press("f7")
             assert await until(pilot, lambda: "caps off" in shown(app, "#legend"))
+            await pilot.press("ctrl+backslash")                              # CTRL-PRINT
+            assert await until(pilot, lambda: "printer off" in shown(app, "#legend"))
+            await pilot.press("tab")
+            assert await until(pilot, lambda: "the AIM has no Tab key" in shown(app, "#legend"))
             await pilot.press("ctrl+c")
     asyncio.run(scenario())
     runner.stop()

@@ -11,7 +11,6 @@ from collections import deque
 from dataclasses import dataclass, field
 
 from aim65.firmware.entries import MONITOR_RAM, PRIFLG_PRINTER_ON
-from aim65.frontend.hostkeys import Typed
 from aim65.frontend.live import BootError, LiveMachine
 
 KEEP_LINES = 400                   # terminal and paper lines kept for the screen
@@ -157,8 +156,6 @@ class Runner:
                 self.live.press(typed)
         elif kind == "text":
             self.live.type_text(item[1])
-        elif kind == "typed":
-            self.live.press(item[1] if isinstance(item[1], Typed) else Typed())
 
     def _main(self) -> None:
         try:
