@@ -153,7 +153,8 @@ def add_machine_arguments(parser: argparse.ArgumentParser, robot: bool = True) -
                         help="type the keys in FILE ('-' = stdin), print what the machine showed, "
                              "and exit when it waits for a key with none left")
     parser.add_argument("--max-cycles", type=cycles, metavar="N",
-                        help="stop after N emulated cycles from power-up (exit status 1)")
+                        help="stop after N emulated cycles counted from power-up, with a notice "
+                             "(exit status 1)")
     parser.add_argument("--report", metavar="FILE.json", help="write the machine's end state as JSON")
     parser.add_argument("--printer", metavar="FILE",
                         help="write the printer's paper tape to FILE as it is printed")
@@ -193,6 +194,8 @@ def add_machine_arguments(parser: argparse.ArgumentParser, robot: bool = True) -
     parser.add_argument("--engine", choices=ENGINES, default="translate",
                         help="translate: run unchanging code as translated Python (default); "
                              "step: py65 one instruction at a time (the same machine, slower)")
+    from cli.frontend import add_frontend_arguments
+    add_frontend_arguments(parser)
     if robot:
         add_robot_arguments(parser)
 

@@ -82,10 +82,23 @@ def _show(outcome, out) -> None:
 
 
 def _live(machine, robot, out) -> None:
-    """One overwritten line while the legs move: the AIM's display and the legs."""
+    """One overwritten line while the legs move: the AIM's display and the legs, fitted to
+    the terminal's width (what the values are is said once, before the first move)."""
+    from aim65.frontend.views import status_line
+    from cli.frontend import ROBOT_VIEW
+
+    global _live_explained
     width = shutil.get_terminal_size((100, 24)).columns - 3     # room for a ^C echo: no wrap
-    out.write("\r\x1b[K" + f"[{machine.display.text.rstrip():<20}] {robot.status_line()}"[:width])
+    if not _live_explained:
+        out.write(f"(while the legs move: [the AIM's display] {ROBOT_VIEW.legend})\n")
+        _live_explained = True
+    legs = status_line(ROBOT_VIEW, robot.report(), width)
+    shown = machine.display.text.rstrip()[:max(0, width - len(legs) - 3)]    # the legs first
+    out.write("\r\x1b[K" + (f"[{shown}] " if shown else "") + legs)
     out.flush()
+
+
+_live_explained = False
 
 
 def _end_live(out) -> None:
@@ -122,8 +135,9 @@ def _check_outputs(args) -> None:
 # -- the run -------------------------------------------------------------------
 
 def run(args) -> int:
+    from cli.frontend import use_panel
     from peripherals.kinematics import PoseError, parse_pose
-    from thesis.session import DEFECTS_FILE, ThesisRun
+    from thesis.session import DEFECTS_FILE, PROMPT, ThesisRun
 
     if getattr(args, "no_robot", False):
         raise UsageError("aim65 thesis needs the robot (drop --no-robot)")
@@ -171,6 +185,10 @@ def run(args) -> int:
             status = 1
         elif poses is not None:
             status = _scripted(args, session, poses, first, notice, outcomes, sample_cycles, out)
+        elif use_panel(args):
+            from cli.thesis_panel import run_thesis_panel
+            status, more = run_thesis_panel(session, args, PROMPT)
+            outcomes.extend(more)
         else:
             status = _interactive(args, session, first, notice, outcomes, sample_cycles, out)
         _write_files(args, machine, outcomes)
