@@ -17,6 +17,7 @@ SUBCOMMAND_MODULES = (
     "cli.debug",
     "cli.ik",
     "cli.workspace",
+    "cli.sweep",
 )
 
 
