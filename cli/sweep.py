@@ -77,13 +77,15 @@ def register(subparsers) -> None:
     p.add_argument("--max-cycles", type=cycles, default=0, metavar="N",
                    help="cycle limit of one pose (default 20 M plus two full strokes at --pps)")
     p.add_argument("--engine", choices=("translate", "step"), default="translate", help="the CPU engine")
+    p.add_argument("--printer", action="store_true",
+                   help="keep the printer echoing the program's output (twice as slow; same results)")
     run = p.add_argument_group("where it runs (default: a process per core)")
     run.add_argument("--jobs", type=_positive_int, metavar="N",
                      help="local worker processes (default: one per core)")
     run.add_argument("--workers", type=_positive_int, metavar="N", help="a Dask LocalCluster of N workers")
     run.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="an existing Dask scheduler")
     run.add_argument("--batch", type=_positive_int, metavar="N",
-                     help="poses per task, one machine booted per task (default up to 20)")
+                     help="poses per task, one machine booted per task (default up to 40)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(run=run_sweep)
 
@@ -161,7 +163,8 @@ def run_sweep(args) -> int:
     if args.scheduler and not args.scheduler.startswith(("tcp://", "tls://", "inproc://", "ws://", "wss://")):
         raise UsageError(f"--scheduler wants an address like tcp://HOST:PORT, not {args.scheduler!r}")
     listings = PROGRAMS[args.program]
-    settings = SweepSettings(pps=float(args.pps), max_cycles=args.max_cycles, engine=args.engine)
+    settings = SweepSettings(pps=float(args.pps), max_cycles=args.max_cycles, engine=args.engine,
+                             printer=args.printer)
     try:
         out = check_output_path(args.out)
     except TableError as exc:

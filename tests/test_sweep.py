@@ -26,7 +26,7 @@ from thesis.sweep_table import read_rows
 
 REPO = Path(__file__).resolve().parents[1]
 # Depend on the run, not on the pose: left out when two runs of one pose are compared.
-RUN_COLUMNS = {"seconds", "cycles", "restarted", "waits", "messages", "pps", "max_cycles"}
+RUN_COLUMNS = {"seconds", "cycles", "restarted", "waits", "pps", "max_cycles", "printer"}
 
 
 def expected(listing: str, pose) -> dict:
@@ -127,8 +127,8 @@ def test_x0_grid_figure_and_parquet(x0_grid):
 
 # -- batches, speed, failures --------------------------------------------------------------------
 
-def test_rows_do_not_depend_on_the_batch_or_the_motor_speed():
-    """A pose after others, alone on a fresh machine, and with slow motors: the same row."""
+def test_rows_do_not_depend_on_the_batch_the_motor_speed_or_the_printer():
+    """A pose after others, alone on a fresh machine, with slow motors and the printer on: the same row."""
     fc_pose = vertical_pose_for("printed", 0, 256)
     poses = [(0, 2, 23, 0, 0, 0), fc_pose, (1, -0.5, 21, 5, -4, 3), (0, 0, 22.6, 0, 0, 0)]
     batch = run_batch("printed", poses)
@@ -138,10 +138,10 @@ def test_rows_do_not_depend_on_the_batch_or_the_motor_speed():
     assert batch[2]["restarted"] is True                  # RUN typed again after the ?FC
     alone = run_batch("printed", poses[2:3])[0]
     assert comparable(alone) == comparable(batch[2])
-    slow = run_batch("printed", [poses[0], poses[3]], SweepSettings(pps=400.0))
+    slow = run_batch("printed", [poses[0], poses[3]], SweepSettings(pps=400.0, printer=True))
     for fast_row, slow_row in zip((batch[0], batch[3]), slow):
         assert comparable(slow_row) == comparable(fast_row)
-        assert slow_row["pps"] == 400.0
+        assert (slow_row["pps"], slow_row["printer"], fast_row["printer"]) == (400.0, True, False)
     assert slow[1]["waits"] > 0 == batch[3]["waits"]       # only the WAIT lines change with speed
     assert slow[1]["cycles"] > batch[3]["cycles"] + 500_000
 

@@ -15,6 +15,9 @@ registers before it looks at PB4, and its arithmetic and its decisions never
 depend on time, so the registers, the counters after the move, the final
 lengths and the message are the same at any speed; only the number of WAIT
 lines and the cycles change (tests/test_sweep.py checks poses at two speeds).
+The same holds for the printer: by default the sweep turns the printer echo
+off before RUN (PRIFLG = 0, as CTRL-PRINT does), which halves the time of a
+pose (the ROM waits for the print head line by line); `printer=True` keeps it.
 
 A pose that raises inside the emulator is recorded as `crashed`, one that is
 still running after the cycle limit as `cycle_limit`; either way the machine is
@@ -39,8 +42,10 @@ from thesis.session import PROMPT, ThesisRun, basic_number
 LISTINGS = ("printed", "corrected")
 BASE_CYCLES = 20_000_000      # a pose's arithmetic and typing take under 6 M cycles
 STILL_RUNNING = "(still running"
-# A task's VIA set-up before RUN: port B outputs (PB4 input), select 7 = no controller.
+# Typed before RUN: the user VIA's port B as outputs (PB4 input) selecting 7 = no controller,
+# and (unless the settings keep it) the printer echo off, as CTRL-PRINT turns it off: PRIFLG = 0.
 VIA_SETUP = "POKE 40962,239:POKE 40960,7"
+PRINTER_OFF = ":POKE 42001,0"
 
 # How a run ended; the order is the legend's.
 OUTCOMES = ("reached", "wrong_lengths", "infeasible", "unreachable", "fc_error", "error",
@@ -67,6 +72,7 @@ class SweepSettings:
     pps: float = FAST_PPS
     max_cycles: int = 0              # 0: default_max_cycles(pps)
     engine: str = "translate"
+    printer: bool = False            # the printer echoing the program's output (half the time of a pose)
 
     def cycle_limit(self) -> int:
         return self.max_cycles or default_max_cycles(self.pps)
@@ -134,7 +140,7 @@ class SweepSession(ThesisRun):
 
         m = self.machine
         boot_basic(m, tuple(dialogue.split("\n")[:2]), self.source, max_cycles)
-        m.type(VIA_SETUP + "\n")
+        m.type(VIA_SETUP + ("" if self.settings.printer else PRINTER_OFF) + "\n")
         if m.run(max_cycles) != "keywait":
             raise RuntimeError("the VIA set-up line did not finish")
         printed = self._run_program(max_cycles)
@@ -170,7 +176,8 @@ COLUMN_TYPES = dict(
     + [("reference_feasible", bool), ("max_count_error", int), ("max_diff_in", float)]
     + [(f"reached_{c}", float) for c in POSE_COLUMNS]
     + [("reached_distance_in", float), ("reached_angle_deg", float), ("cycles", int), ("seconds", float),
-       ("restarted", bool), ("error", str), ("pps", float), ("max_cycles", int), ("engine", str)])
+       ("restarted", bool), ("error", str), ("pps", float), ("max_cycles", int), ("engine", str),
+       ("printer", bool)])
 COLUMNS = tuple(COLUMN_TYPES)
 
 

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 from thesis.sweep import SweepSettings, failure_row, pose_key, run_batch
 
-MAX_BATCH = 20
+MAX_BATCH = 40
 
 
 class WorkerLost(RuntimeError):

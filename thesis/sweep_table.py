@@ -15,7 +15,7 @@ from pathlib import Path
 
 from thesis.sweep import COLUMN_TYPES, COLUMNS, SweepSettings
 
-SETTING_COLUMNS = ("pps", "max_cycles", "engine")
+SETTING_COLUMNS = ("pps", "max_cycles", "engine", "printer")
 class TableError(ValueError):
     """A path that cannot be the sweep's table (one line for the user)."""
 
@@ -39,7 +39,8 @@ def check_output_path(path: str) -> Path:
 
 
 def _settings(values: dict) -> str:
-    return f"--pps {values['pps']:g} --max-cycles {values['max_cycles']} --engine {values['engine']}"
+    return (f"--pps {values['pps']:g} --max-cycles {values['max_cycles']} --engine {values['engine']}"
+            + (" --printer" if values["printer"] else ""))
 
 
 class SweepTable:
@@ -70,7 +71,7 @@ class SweepTable:
 
     def _read_existing(self) -> None:
         wanted = {"pps": float(self.settings.pps), "max_cycles": self.settings.cycle_limit(),
-                  "engine": self.settings.engine}
+                  "engine": self.settings.engine, "printer": self.settings.printer}
         for number, raw in enumerate(read_rows(self.path, convert=False), 2):
             try:
                 if None in raw or None in raw.values():
