@@ -36,7 +36,6 @@ def measure(name: str, poses, listings, backend, out_dir: Path, settings=SweepSe
     tasks = pending_tasks(poses, listings, table.done, batch, backend.workers)
     runs = sum(len(t.poses) for t in tasks)
     progress = Progress(runs, sys.stderr.isatty(), name)
-    cpu0 = os.times()
     started = time.perf_counter()
     try:
         run_tasks(tasks, settings, backend, table, progress)
@@ -44,17 +43,17 @@ def measure(name: str, poses, listings, backend, out_dir: Path, settings=SweepSe
         progress.close()
         table.close()
     wall = time.perf_counter() - started
-    cpu1 = os.times()
     rows = read_rows(path)
     busy = sum(r["seconds"] for r in rows)
+    cpu = sum(r["cpu_seconds"] for r in rows)
     result = {"name": name, "runs": runs, "tasks": len(tasks), "workers": backend.workers, "wall": wall,
               "per_s": runs / wall, "per_s_core": runs / wall / backend.workers,
-              "pose_s": busy / max(1, len(rows)), "rows": rows, "path": path,
-              "children_cpu": (cpu1.children_user + cpu1.children_system) - (cpu0.children_user
-                                                                              + cpu0.children_system)}
+              "pose_s": busy / max(1, len(rows)), "pose_cpu_s": cpu / max(1, len(rows)), "rows": rows,
+              "path": path, "load": os.getloadavg()}
     print(f"- {name}: {runs} runs in {len(tasks)} tasks on {backend.name}: {wall:.1f} s wall, "
           f"{result['per_s']:.2f} poses/s, {result['per_s_core']:.2f} poses/s per worker; "
-          f"a pose {result['pose_s']:.2f} s in its worker (boot excluded)", flush=True)
+          f"a pose {result['pose_s']:.2f} s wall, {result['pose_cpu_s']:.2f} s CPU in its worker "
+          f"(boot excluded); load average {result['load'][0]:.1f} at the end", flush=True)
     return result
 
 

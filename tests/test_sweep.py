@@ -26,7 +26,7 @@ from thesis.sweep_table import read_rows
 
 REPO = Path(__file__).resolve().parents[1]
 # Depend on the run, not on the pose: left out when two runs of one pose are compared.
-RUN_COLUMNS = {"seconds", "cycles", "restarted", "waits", "pps", "max_cycles", "printer"}
+RUN_COLUMNS = {"seconds", "cpu_seconds", "cycles", "restarted", "waits", "pps", "max_cycles", "printer"}
 
 
 def expected(listing: str, pose) -> dict:

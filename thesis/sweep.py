@@ -176,6 +176,7 @@ COLUMN_TYPES = dict(
     + [("reference_feasible", bool), ("max_count_error", int), ("max_diff_in", float)]
     + [(f"reached_{c}", float) for c in POSE_COLUMNS]
     + [("reached_distance_in", float), ("reached_angle_deg", float), ("cycles", int), ("seconds", float),
+       ("cpu_seconds", float),
        ("restarted", bool), ("error", str), ("pps", float), ("max_cycles", int), ("engine", str),
        ("printer", bool)])
 COLUMNS = tuple(COLUMN_TYPES)
@@ -225,14 +226,16 @@ def base_row(listing: str, pose, settings: SweepSettings) -> dict:
     return row
 
 
-def outcome_row(listing: str, pose, settings: SweepSettings, outcome, loads, seconds: float) -> dict:
+def outcome_row(listing: str, pose, settings: SweepSettings, outcome, loads, seconds: float,
+                cpu_seconds: float = 0.0) -> dict:
     row = base_row(listing, pose, settings)
     ref = reference(pose)
     rep = outcome.report
     messages, waits = _messages(outcome.output)
     row.update(outcome=classify(outcome.message, rep["counters"], ref), message=outcome.message,
                messages=messages, waits=waits, loads=" ".join(f"{k}:{v}" for k, v in loads),
-               cycles=outcome.cycles, seconds=round(seconds, 4), restarted=outcome.restarted)
+               cycles=outcome.cycles, seconds=round(seconds, 4), cpu_seconds=round(cpu_seconds, 4),
+               restarted=outcome.restarted)
     diffs = []
     for k in range(LEGS):
         row[f"register{k}"] = rep["registers"][k]
@@ -269,6 +272,7 @@ def run_batch(listing: str, poses, settings: SweepSettings = SweepSettings(), se
     boot_error = None
     for pose in poses:
         started = time.perf_counter()
+        cpu = time.process_time()
         if boot_error is not None:
             rows.append(failure_row(listing, pose, settings, boot_error, 0.0))
             continue
@@ -276,6 +280,7 @@ def run_batch(listing: str, poses, settings: SweepSettings = SweepSettings(), se
             if session is None:
                 session = session_factory(listing, settings)
                 started = time.perf_counter()
+                cpu = time.process_time()
         except Exception as exc:          # a machine that cannot boot: every pose of the batch says so
             boot_error = "boot: " + _error_text(exc)
             rows.append(failure_row(listing, pose, settings, boot_error, time.perf_counter() - started))
@@ -286,7 +291,8 @@ def run_batch(listing: str, poses, settings: SweepSettings = SweepSettings(), se
             rows.append(failure_row(listing, pose, settings, _error_text(exc), time.perf_counter() - started))
             session = _drop(session)
             continue
-        row = outcome_row(listing, pose, settings, outcome, loads, time.perf_counter() - started)
+        row = outcome_row(listing, pose, settings, outcome, loads, time.perf_counter() - started,
+                          time.process_time() - cpu)
         rows.append(row)
         if row["outcome"] == "cycle_limit":
             session = _drop(session)      # the program is still in its WAIT loop
