@@ -27,27 +27,35 @@ from thesis.sweep_table import SweepTable, read_rows
 LISTINGS = ("printed", "corrected")
 
 
-def measure(name: str, poses, listings, backend, out_dir: Path, settings=SweepSettings(), batch=None):
+def measure(name: str, poses, listings, backend, out_dir: Path, settings=SweepSettings(), batch=None,
+            keep=False, budget=None):
+    """Run the poses not yet in DIR/NAME.csv (a fresh table unless keep) and report the rate."""
     path = out_dir / f"{name}.csv"
     for old in (path, path.with_suffix(".png")):
-        if old.exists():
+        if old.exists() and not keep:
             old.unlink()
     table = SweepTable(str(path), settings)
+    before = len(table.done)
     tasks = pending_tasks(poses, listings, table.done, batch, backend.workers)
     runs = sum(len(t.poses) for t in tasks)
     progress = Progress(runs, sys.stderr.isatty(), name)
     started = time.perf_counter()
     try:
-        run_tasks(tasks, settings, backend, table, progress)
+        run_tasks(tasks, settings, backend, table, progress, stop_after=budget)
     finally:
         progress.close()
         table.close()
     wall = time.perf_counter() - started
-    rows = read_rows(path)
+    done = len(table.done) - before
+    all_rows = read_rows(path)
+    rows = all_rows[before:]
     busy = sum(r["seconds"] for r in rows)
     cpu = sum(r["cpu_seconds"] for r in rows)
+    if done < runs:
+        print(f"  ({name}: stopped after the {budget:g} s budget: {done} of {runs} runs)", flush=True)
+    runs = done
     result = {"name": name, "runs": runs, "tasks": len(tasks), "workers": backend.workers, "wall": wall,
-              "per_s": runs / wall, "per_s_core": runs / wall / backend.workers,
+              "per_s": runs / wall, "per_s_core": runs / wall / backend.workers, "all_rows": all_rows,
               "pose_s": busy / max(1, len(rows)), "pose_cpu_s": cpu / max(1, len(rows)), "rows": rows,
               "path": path, "load": os.getloadavg()}
     print(f"- {name}: {runs} runs in {len(tasks)} tasks on {backend.name}: {wall:.1f} s wall, "
@@ -73,6 +81,10 @@ def main(argv=None) -> int:
     ap.add_argument("--random", type=int, default=10_000, help="poses of the random sweep (default 10000)")
     ap.add_argument("--scaling", type=int, default=120, help="poses of the scaling runs (default 120)")
     ap.add_argument("--skip", default="", help="comma-separated: x0, scaling, random")
+    ap.add_argument("--keep", action="store_true",
+                    help="random sweep: resume the table in DIR (measure only the runs added now)")
+    ap.add_argument("--budget", type=float, default=None, metavar="S",
+                    help="random sweep: stop after S seconds and extrapolate to all N runs")
     args = ap.parse_args(argv)
     skip = {s.strip() for s in args.skip.split(",") if s.strip()}
     out = Path(args.out)
@@ -114,11 +126,14 @@ def main(argv=None) -> int:
         poses = sweep_poses.random_poses(args.random // 2, seed=sweep_poses.DEFAULT_SEED).poses
         backend = LocalBackend(cores)
         try:
-            result = measure("random", poses, LISTINGS, backend, out)
+            result = measure("random", poses, LISTINGS, backend, out, keep=args.keep, budget=args.budget)
         finally:
-            backend.close()
-        print(f"  ({result['wall'] / 3600:.2f} h; {result['per_s'] / cores:.2f} poses/s per core)")
-        print("\n" + outcome_table(result["rows"], LISTINGS), flush=True)
+            backend.close(cancel=True)
+        total = 2 * len(poses)
+        in_table = len(result["all_rows"])
+        print(f"  ({result['wall'] / 3600:.2f} h for {result['runs']} runs; {in_table} of {total} in the "
+              f"table; all {total} at this rate: {total / result['per_s'] / 3600:.2f} h)", flush=True)
+        print("\n" + outcome_table(result["all_rows"], LISTINGS), flush=True)
     return 0
 
 

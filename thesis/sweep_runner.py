@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import os
+import time
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures import as_completed as futures_completed
 from concurrent.futures.process import BrokenProcessPool
@@ -133,16 +134,23 @@ class Progress:
             self.bar.close()
 
 
-def run_tasks(tasks, settings: SweepSettings, backend, table, progress: Progress) -> int:
+def run_tasks(tasks, settings: SweepSettings, backend, table, progress: Progress,
+              stop_after: float | None = None) -> int:
     """Submit every task, put rows in the table as tasks finish: the number of rows added.
+
+    stop_after (seconds): stop taking results after that long (the caller then closes the
+    backend with cancel=True); the table keeps what arrived, and a later run resumes.
 
     A task that fails as a whole (its worker lost) is recorded as crashed poses,
     except when a local pool breaks (then every pending task would fail with it):
     that raises WorkerLost, the table keeping what has arrived.
     """
+    deadline = None if stop_after is None else time.perf_counter() + stop_after
     futures = {backend.submit(task, settings): task for task in tasks}
     added = 0
     for future in backend.as_completed(list(futures)):
+        if deadline is not None and time.perf_counter() > deadline:
+            break
         task = futures[future]
         try:
             rows = future.result()
