@@ -1,7 +1,7 @@
 """`aim65 sweep`: the Appendix A program over many poses, a table row per pose and a figure.
 
     aim65 sweep --plane x=0 --step 1 --out x0.csv        the X=0 plane of Chapter VI, both listings
-    aim65 sweep --random 10000 --seed 7 --out r.csv      random poses in the Chapter VI volume
+    aim65 sweep --random 5000 --seed 7 --out r.csv       5000 random poses x 2 listings
     aim65 sweep --box=-2:2,-2:2,18:22 --out box.csv      a grid in a box
     aim65 sweep --poses FILE --program printed           six numbers a line
     ... --workers 2                                       a Dask LocalCluster of 2 workers
@@ -44,11 +44,16 @@ def _number(text: str) -> float:
 
 
 def register(subparsers) -> None:
+    import argparse
+
     from cli.options import cycles
     from thesis.fidelity import FAST_PPS
+    from thesis.sweep import OUTCOME_MEANING
 
+    epilog = "outcomes:\n" + "\n".join(f"  {name:<14}{text}" for name, text in OUTCOME_MEANING.items())
     p = subparsers.add_parser("sweep", help="run Appendix A over a grid, box, random set or file of poses",
-                              description=__doc__.split("\n\n")[0])
+                              description=__doc__, epilog=epilog,
+                              formatter_class=argparse.RawDescriptionHelpFormatter)
     which = p.add_argument_group("poses (one of; default --plane x=0)")
     which.add_argument("--plane", metavar="AXIS=VALUE",
                        help="a Chapter VI plane (x=0, x=5, y=0, y=5, z=16, z=13.5 or any): "

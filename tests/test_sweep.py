@@ -206,7 +206,7 @@ def test_dask_local_cluster_of_two_workers(tmp_path):
 # -- resume ---------------------------------------------------------------------------------------------
 
 def test_an_interrupted_sweep_resumes_where_it_stopped(tmp_path):
-    poses = [(0, 0, 19 + i, 0, 0, 0) for i in range(5)]
+    poses = [(0, 0, 17 + i, 0, 0, 0) for i in range(8)]
     pose_file = tmp_path / "poses.txt"
     pose_file.write_text("".join(",".join(str(v) for v in p) + "\n" for p in poses))
     out = tmp_path / "resume.csv"

@@ -5,7 +5,7 @@ task boots one machine and types every pose of its batch at the program's
 prompt. So that a row depends only on its pose (not on the batch, the order or
 the worker), each pose starts with the robot as at power-up: before every pose
 the six boards are put back to their power-up state (legs at 15.5 in, counters
-and registers 0 unless the settings say otherwise). Before RUN the sweep sets
+and registers 0). Before RUN the sweep sets
 port B of the user VIA to outputs with nothing selected (what lines 500-510 do
 for each leg), so the first pose of a batch sees the VIA as every later one does
 and its trace of register loads has no extra load from the DDRB write.
@@ -52,11 +52,11 @@ OUTCOMES = ("reached", "wrong_lengths", "infeasible", "unreachable", "fc_error",
             "crashed", "cycle_limit")
 OUTCOME_MEANING = {
     "reached": "MOVEMENT COMPLETE, every counter within one count of the reference IK",
-    "wrong_lengths": "MOVEMENT COMPLETE, some leg more than one count from the reference IK "
-                     "(or the reference cannot reach the pose at all)",
+    "wrong_lengths": "MOVEMENT COMPLETE, a leg more than one count off the reference IK "
+                     "(or the reference cannot reach the pose)",
     "infeasible": "INFEASIBLE SOLUTION, though the reference reaches the pose",
-    "unreachable": "not reachable at all by the reference (a leg outside 15.5..25.5 in), "
-                   "and the program said INFEASIBLE SOLUTION",
+    "unreachable": "INFEASIBLE SOLUTION, and the reference cannot reach the pose at all "
+                   "(a leg outside 15.5..25.5 in)",
     "fc_error": "?FC ERROR (N = 256 or 320 in the 0-255 branch)",
     "error": "the program stopped with another message",
     "crashed": "the emulator raised an exception",
