@@ -8,7 +8,8 @@
    - bare py65: py65's own MPU stepping on a plain list, BASIC at $B000 and a
      few 6502 stubs at the monitor's entry points BASIC calls (output into a
      buffer, keys from a buffer), no Python in the loop but `step()`;
-   - our whole machine (our monitor, the display, the printer, the chips) with
+   - our whole machine (our monitor, the display, the chips; the printer switched
+     off, so that both sides run BASIC and not the print head's timing) with
      --engine step and with --engine translate (its disk cache warm, as after
      any first run; the cold figure is printed too).
    Both sides answer MEMORY SIZE? with 4096 (a plain list has no end of RAM to find).
@@ -84,7 +85,7 @@ def side_machine(keys: str, engine: str) -> dict:
     from aim65.config import MachineConfig
     from aim65.frontend.scripted import boot, run_keys
     from basic.session import machine_with_basic
-    m = machine_with_basic(MachineConfig(engine=engine))
+    m = machine_with_basic(MachineConfig(engine=engine, printer=False))
     boot(m, enter_basic=True)
     reason = run_keys(m, keys, max_cycles=2_000_000_000)
     return {"cycles": m.cycles, "tail": m.transcript[-20:], "reason": reason}
@@ -108,7 +109,7 @@ def timed_basic(keys: str, engine: str):
     from aim65.frontend.scripted import boot, run_keys
     from basic.session import machine_with_basic
     start = time.process_time()
-    m = machine_with_basic(MachineConfig(engine=engine))
+    m = machine_with_basic(MachineConfig(engine=engine, printer=False))
     boot(m, enter_basic=True)
     run_keys(m, keys, max_cycles=2_000_000_000)
     return time.process_time() - start, (m.cycles, m.transcript, m.bus.ram[:0x10000])
@@ -120,7 +121,7 @@ def timed_pose(engine: str, pps: float):
     from peripherals.robot import RobotOptions
     from thesis.session import ThesisRun
     start = time.process_time()
-    config = MachineConfig(engine=engine, peripherals=(RobotOptions(pps=pps),))
+    config = MachineConfig(engine=engine, printer=False, peripherals=(RobotOptions(pps=pps),))
     run = ThesisRun("printed", machine=machine_with_basic(config))
     run.start()
     outcome = run.pose((1, -1, 21, 5, 0, -5))
