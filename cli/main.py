@@ -10,7 +10,7 @@ import argparse
 import importlib
 import sys
 
-SUBCOMMANDS = ("basic", "monitor", "thesis", "debug", "ik", "workspace", "tape")
+SUBCOMMANDS = ("basic", "monitor", "thesis", "debug", "ik", "workspace", "sweep", "tape")
 
 
 class OneLineParser(argparse.ArgumentParser):

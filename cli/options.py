@@ -153,10 +153,13 @@ def add_machine_arguments(parser: argparse.ArgumentParser, robot: bool = True) -
                         help="type the keys in FILE ('-' = stdin), print what the machine showed, "
                              "and exit when it waits for a key with none left")
     parser.add_argument("--max-cycles", type=cycles, metavar="N",
-                        help="stop after N emulated cycles from power-up (exit status 1)")
+                        help="stop after N emulated cycles counted from power-up, with a notice "
+                             "(exit status 1)")
     parser.add_argument("--report", metavar="FILE.json", help="write the machine's end state as JSON")
     parser.add_argument("--printer", metavar="FILE",
                         help="write the printer's paper tape to FILE as it is printed")
+    parser.add_argument("--printer-png", metavar="FILE.png",
+                        help="at the end, draw the printer's 20-column thermal tape as printed (its dots)")
     parser.add_argument("--step", action="store_true", help="the RUN/STEP switch on STEP at power-up")
     group = parser.add_argument_group("cassettes and teletype")
     for unit in (1, 2):
@@ -191,6 +194,8 @@ def add_machine_arguments(parser: argparse.ArgumentParser, robot: bool = True) -
     parser.add_argument("--engine", choices=ENGINES, default="translate",
                         help="translate: run unchanging code as translated Python (default); "
                              "step: py65 one instruction at a time (the same machine, slower)")
+    from cli.frontend import add_frontend_arguments
+    add_frontend_arguments(parser)
     if robot:
         add_robot_arguments(parser)
 
@@ -314,6 +319,7 @@ def machine_config(args, with_robot: bool = True) -> MachineConfig:
         raise UsageError(str(exc)) from None
     check_output_path(getattr(args, "report", None), "--report")
     check_output_path(getattr(args, "printer", None), "--printer")
+    check_output_path(getattr(args, "printer_png", None), "--printer-png")
     return config
 
 
@@ -333,4 +339,16 @@ def build_machine(args, with_robot: bool = True):
             paper.write(text.rstrip() + "\n")
             paper.flush()
         machine.printer.add_line_listener(log)
+    if getattr(args, "printer_png", None):
+        _draw_tape_at_close(machine, args.printer_png)
     return machine
+
+
+def _draw_tape_at_close(machine, path: str) -> None:
+    """--printer-png: the tape is drawn when the run ends (machine.close(), also after Ctrl-C)."""
+    close = machine.close
+
+    def close_and_draw() -> None:
+        close()
+        machine.printer.png(path)
+    machine.close = close_and_draw

@@ -32,6 +32,21 @@ def read_program(path: str | None) -> str | None:
     return program
 
 
+def loader_for(program: str | None):
+    """What the interactive front ends do once BASIC's dialogue is answered: place the
+    --load program (None without one); returns the notice to show."""
+    if program is None:
+        return None
+    from basic.loader import LoadError, load_program
+
+    def load(machine) -> str:
+        try:
+            return f"program loaded, ends at ${load_program(machine, program):04X}"
+        except LoadError as exc:
+            return f"--load: {exc}"
+    return load
+
+
 def run_session(args, enter_basic: bool) -> int:
     """Build, boot and drive the machine as the options say; the exit status."""
     from aim65.frontend import scripted
@@ -43,12 +58,6 @@ def run_session(args, enter_basic: bool) -> int:
         return run_tty_session(args, enter_basic, read_keys(args.keys or "-").encode("latin-1"))
 
     program = read_program(getattr(args, "load", None))
-    load = None
-    if program is not None:
-        from basic.loader import load_program
-
-        def load(machine):
-            return load_program(machine, program)
     keys = None
     if args.keys is not None:
         keys = read_keys(args.keys)
@@ -57,12 +66,18 @@ def run_session(args, enter_basic: bool) -> int:
     machine = build_machine(args)
     try:
         if keys is not None:
+            load = None
+            if program is not None:
+                from basic.loader import load_program
+
+                def load(machine):
+                    return load_program(machine, program)
             status = scripted.run(machine, keys, enter_basic=enter_basic, max_cycles=args.max_cycles,
                                   load=load, out=sys.stdout.buffer, err=sys.stderr)
         else:
-            from aim65.frontend import terminal
-            status = terminal.run(machine, enter_basic=enter_basic, max_cycles=args.max_cycles,
-                                  load=load)
+            from cli.frontend import run_interactive
+            status = run_interactive(machine, args, enter_basic=enter_basic,
+                                     after_dialogue=loader_for(program))
         if args.report:
             from aim65.report import write_report
             write_report(args.report, machine)

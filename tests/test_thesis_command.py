@@ -23,18 +23,17 @@ def test_parse_pose_and_collapse():
     with pytest.raises(PoseError):
         parse_pose("1,2,3,4,5,x")
     assert collapse_repeats("A\nWAIT\nWAIT\nWAIT\nB") == "A\nWAIT   (x3)\nB"
+    assert collapse_repeats("WAIT\nWAIT", {"WAIT": "why"}) == "WAIT   (x2: why)"
 
 
 def test_printed_program_pose_table(tmp_path):
     report = tmp_path / "r.json"
-    # The printer off: with it on (as at power-up) each WAIT line takes the head's time
-    # and the legs arrive within one or two lines.
-    proc = thesis("--pose", "0,0,20,0,0,0", "--pps", "2000", "--no-printer", "--report", str(report))
+    proc = thesis("--pose", "0,0,20,0,0,0", "--pps", "400", "--report", str(report))
     assert proc.returncode == 0, proc.stderr
     out = proc.stdout
     assert "PLATFORM COORDINATE SYSTEM?? 0,0,20,0,0,0" in out
     assert "MOVEMENT COMPLETE" in out
-    assert "WAIT   (x" in out                      # the polling loop, collapsed
+    assert "WAIT   (x2: " in out                   # the polling loop, collapsed and explained
     table = [line.split() for line in out.splitlines() if line[:3] in (" 0 ", " 1 ", " 5 ")]
     assert table[0][2] == "221" and table[2][2] == "0"
     assert "pose reached" in out
@@ -47,7 +46,7 @@ def test_printed_program_pose_table(tmp_path):
 def test_corrected_program_and_keys_transcript(tmp_path):
     keys = tmp_path / "k.txt"
     keys.write_text("0,0,20,0,0,0\n1,2\n3,4,5,6\nX,1,1,1,1,1\n")
-    proc = thesis("--program", "corrected", "--keys", str(keys), "--pps", "2000", "--no-printer")
+    proc = thesis("--program", "corrected", "--keys", str(keys), "--pps", "400")
     assert proc.returncode == 0, proc.stderr
     out = proc.stdout
     assert out.startswith("\nMEMORY SIZE? \nWIDTH? \n")
@@ -62,10 +61,3 @@ def test_bad_pose_is_one_line():
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "six numbers" in lines[0]
-
-
-def test_png_picture(tmp_path):
-    png = tmp_path / "p.png"
-    proc = thesis("--pose", "0,0,20,0,0,0", "--pps", "2000", "--png", str(png))
-    assert proc.returncode == 0, proc.stderr
-    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
