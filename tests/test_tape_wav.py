@@ -120,15 +120,10 @@ def test_kim_file_made_by_the_tool_loads_with_tspeed_5a(tmp_path, capsys):
                  "--format", "K"]) == 0
     assert main(["tape", "list", str(made)]) == 0
     assert "K file ID 01  0340-034B (12 bytes, kim tones)  ok" in capsys.readouterr().out
-    # the monitor's KIM reader on the tool's edges (an ideal deck: through the WAV's sound the
-    # edges move by a fraction of a microsecond, and this reader then loses bytes; see docs/tape.md)
-    from aim65.devices.cassette import Tape
-    m = machine()
+    # the tool's WAV played into unit 1 and loaded by the monitor's KIM reader
+    m = machine(TapeFile(1, str(made), "play"))
     assert m.boot_monitor() == "keywait"
     m.poke(TSPEED, 0x5A)                     # after the reset, which sets TSPEED to $C7
-    edges = tf.tape_edges([tf.kim_stream(0x01, 0x0340, bytes(DATA[:12]))], "kim", start_us=1000)
-    m.cassettes.tapes[0] = Tape((round(t), level) for t, level in edges)
-    m.cassettes.rewind()
     assert run_monitor_keys(m, "LK01\n1 ") == "keywait"
     assert [m.peek(0x0340 + i) for i in range(12)] == DATA[:12]
 
