@@ -39,3 +39,35 @@ def test_case_through_the_command_line(name):
                           capture_output=True, timeout=300, cwd=REPO)
     assert proc.stdout.decode("latin-1") == expected
     assert proc.returncode == 0, proc.stderr.decode(errors="replace")
+
+
+# The genuine-image path: our BASIC's bytes in Z26+Z25 as a user's image file comes in,
+# with no labels, so nothing (the typist, the stream) can lean on knowing our ROM's routines.
+FUZZ = [name for name in CASES if name.startswith("fuzz_")] or CASES[:1]
+
+
+@pytest.fixture(scope="module")
+def image_file(tmp_path_factory):
+    from basic.build import basic_rom
+    path = tmp_path_factory.mktemp("rom") / "basic.bin"
+    path.write_bytes(basic_rom().image)
+    return path
+
+
+@pytest.mark.parametrize("name", FUZZ)
+def test_case_as_a_users_image(name, image_file):
+    from aim65.config import MachineConfig
+    keys, expected = files(name)
+    config = MachineConfig().with_rom("Z26+Z25", image_file.read_bytes(), str(image_file))
+    transcript, reason = run_case(keys, config=config, max_cycles=MAX_CYCLES)
+    assert transcript == expected
+    assert reason == "keywait"
+
+
+def test_a_case_through_basic_rom_on_the_command_line(image_file):
+    keys, expected = files(FUZZ[0])
+    proc = subprocess.run([sys.executable, "-m", "cli", "basic", "--no-robot", "--basic-rom", str(image_file),
+                           "--max-cycles", str(MAX_CYCLES), "--keys", "-"], input=keys.encode("latin-1"),
+                          capture_output=True, timeout=300, cwd=REPO)
+    assert proc.stdout.decode("latin-1") == expected
+    assert proc.returncode == 0, proc.stderr.decode(errors="replace")
