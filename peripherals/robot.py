@@ -31,7 +31,6 @@ from peripherals.andgate import and_all
 from peripherals.board import ControllerBoard
 from peripherals.inverter import invert
 from peripherals.leg import MIN_LENGTH_IN, length_counts
-from peripherals.motor import BACKWARD, FORWARD
 
 CLOCK_HZ = 1_000_000
 DEFAULT_PPS = 4.0
@@ -39,7 +38,6 @@ DEFAULT_LENGTH_IN = MIN_LENGTH_IN
 LEGS = 6
 PB4 = 0x10
 SELECT_MASK = 0x07
-MOTOR_MARK = {FORWARD: "+", BACKWARD: "-"}
 
 
 def cycles_per_turn(pps: float) -> int:
@@ -194,13 +192,6 @@ class Robot:
             "lengths_in": [b.leg.length_in for b in self.boards],
             "movement_complete": bool(and_all(b.a_eq_b for b in self.boards)),
         }
-
-    def status_line(self) -> str:
-        r = self.report()
-        legs = " ".join(f"{k}:{reg}/{cnt}{MOTOR_MARK.get(m, '=')}{length:.2f}"
-                        for k, (reg, cnt, m, length) in enumerate(
-                            zip(r["registers"], r["counters"], r["motors"], r["lengths_in"])))
-        return f"PB4={int(r['movement_complete'])} sel={self.select} data={self.data} | {legs}"
 
     # -- event log ---------------------------------------------------------------
     def _log(self, cycle: int, text: str) -> None:

@@ -92,11 +92,13 @@ def test_trace_logs_writes_loads_and_leg_start_stop_with_cycles():
 
 
 def test_status_line_shows_each_leg():
+    from aim65.frontend.views import status_line
+    from cli.frontend import ROBOT_VIEW
     rig = RobotRig()
     rig.load(5, 2)
-    line = rig.robot.status_line()
+    line = status_line(ROBOT_VIEW, rig.robot.report(), 200)    # the front ends' status row
     assert line.startswith("PB4=0 ")
-    assert "5:2/0+15.50" in line and "0:0/0=15.50" in line
+    assert "5:15.50+ 2/0" in line and "0:15.50= 0/0" in line
 
 
 def test_polling_pb4_needs_no_catch_up_between_events(monkeypatch):

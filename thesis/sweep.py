@@ -94,12 +94,6 @@ def typed(pose) -> str:
     return ",".join(basic_number(float(v)) for v in pose)
 
 
-def power_up_robot(robot, options: RobotOptions) -> None:
-    """Every board back to its power-up state at the current cycle (legs, counters, registers
-    as the options give them)."""
-    robot.power_up(options.lengths_in, options.counters, options.registers)
-
-
 class SweepSession(ThesisRun):
     """A booted machine with the listing at its prompt, typing one pose at a time from power-up."""
 
@@ -135,7 +129,8 @@ class SweepSession(ThesisRun):
 
     def sweep_pose(self, pose):
         """(PoseOutcome, the register loads during the pose), the robot at power-up before it."""
-        power_up_robot(self.robot, self.robot_options)
+        options = self.robot_options
+        self.robot.power_up(options.lengths_in, options.counters, options.registers)
         self.loads = []
         outcome = self.pose(tuple(float(v) for v in pose), max_cycles=self.settings.cycle_limit())
         return outcome, list(self.loads)
