@@ -31,14 +31,19 @@ def test_case(name):
     assert reason == "keywait"
 
 
-@pytest.mark.parametrize("name", THROUGH_CLI)
-def test_case_through_the_command_line(name):
+def basic_command(name: str, *options: str) -> None:
+    """`aim65 basic --keys -` with the case's keys on stdin prints its transcript, status 0."""
     keys, expected = files(name)
-    proc = subprocess.run([sys.executable, "-m", "cli", "basic", "--no-robot", "--max-cycles",
+    proc = subprocess.run([sys.executable, "-m", "cli", "basic", "--no-robot", *options, "--max-cycles",
                            str(MAX_CYCLES), "--keys", "-"], input=keys.encode("latin-1"),
                           capture_output=True, timeout=300, cwd=REPO)
     assert proc.stdout.decode("latin-1") == expected
     assert proc.returncode == 0, proc.stderr.decode(errors="replace")
+
+
+@pytest.mark.parametrize("name", THROUGH_CLI)
+def test_case_through_the_command_line(name):
+    basic_command(name)
 
 
 # The genuine-image path: our BASIC's bytes in Z26+Z25 as a user's image file comes in,
@@ -65,9 +70,4 @@ def test_case_as_a_users_image(name, image_file):
 
 
 def test_a_case_through_basic_rom_on_the_command_line(image_file):
-    keys, expected = files(FUZZ[0])
-    proc = subprocess.run([sys.executable, "-m", "cli", "basic", "--no-robot", "--basic-rom", str(image_file),
-                           "--max-cycles", str(MAX_CYCLES), "--keys", "-"], input=keys.encode("latin-1"),
-                          capture_output=True, timeout=300, cwd=REPO)
-    assert proc.stdout.decode("latin-1") == expected
-    assert proc.returncode == 0, proc.stderr.decode(errors="replace")
+    basic_command(FUZZ[0], "--basic-rom", str(image_file))
